@@ -1,0 +1,8 @@
+# Benchmarks (Google Benchmark), one executable per library: bench/<lib>_bench.cpp.
+find_package(benchmark REQUIRED)
+function(pdm_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE pdm_build_flags benchmark::benchmark ${ARG_DEPS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endfunction()

@@ -1,0 +1,57 @@
+// pdm: the pdmkit command. `pdm help` lists the verbs; every verb has --help.
+#include <cstdio>
+#include <exception>
+
+#include "pdm/common/error.h"
+#include "pdm/common/version.h"
+#include "verbs.h"
+
+namespace pdm::cli {
+
+CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description) {
+  for (auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (sub->get_name() == name) return *sub;
+  auto* sub = app.add_subcommand(name, description);
+  sub->require_subcommand(1);
+  return *sub;
+}
+
+namespace {
+
+void register_all(CLI::App& app) {
+  // Verb registrations (one per verb file), in the order `pdm --help` lists them.
+  (void)app;
+}
+
+}  // namespace
+}  // namespace pdm::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"pdmkit: pedestrian dominance modelling — crowd simulation, stimulus videos, "
+               "perception studies, the Pedestrian Dominance Model, and its runtime",
+               "pdm"};
+  app.set_version_flag("--version", std::string("pdm ") + std::string(pdm::version()));
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  app.add_subcommand("help", "list the verbs")->callback([&app] {
+    std::fputs(app.help().c_str(), stdout);
+  });
+  pdm::cli::register_all(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints usage errors (and --help/--version) itself; usage errors exit 2.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const pdm::InputError& e) {
+    std::fprintf(stderr, "pdm: error: %s\n", e.what());
+    return 1;
+  } catch (const pdm::RuntimeError& e) {
+    std::fprintf(stderr, "pdm: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pdm: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

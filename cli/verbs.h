@@ -1,0 +1,16 @@
+#pragma once
+// Verb registration for the `pdm` command. Each verb file defines one register_* function that
+// adds its subcommand (and options) to the app; the callback parses nothing itself, calls one
+// library function and prints a short summary. Errors are thrown as pdm::InputError (bad input)
+// or pdm::RuntimeError and reported by main() as one line with exit status 1.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace pdm::cli {
+
+/// Returns the noun subcommand `name` (e.g. "stimuli", "study"), creating it when absent, so that
+/// verbs in different files can share a noun.
+CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description);
+
+// One line per verb file; the list in main.cpp calls them in this order.
+}  // namespace pdm::cli

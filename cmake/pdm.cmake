@@ -1,0 +1,49 @@
+# One place for how pdmkit builds its libraries, programs and tests.
+include_guard(GLOBAL)
+include(GNUInstallDirs)
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# Warnings and floating-point contract shared by every target. -ffp-contract=off keeps the
+# simulator's float arithmetic identical to RVO2's evaluation order (no FMA contraction), which
+# is what makes trajectories bit-identical across builds and thread counts.
+add_library(pdm_build_flags INTERFACE)
+target_compile_options(pdm_build_flags INTERFACE
+  -Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
+if(PDM_SANITIZE)
+  target_compile_options(pdm_build_flags INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(pdm_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# pdm_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# Creates target pdm_<name> with alias pdm::<name>; only <folder>/include is public.
+function(pdm_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(pdm_${name} STATIC ${ARG_SOURCES})
+  add_library(pdm::${name} ALIAS pdm_${name})
+  target_include_directories(pdm_${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(pdm_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE pdm_build_flags ${ARG_PRIVATE_DEPS})
+  set_target_properties(pdm_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# pdm_add_test(<lib> SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s])
+# One GoogleTest binary per library folder; CTest names read <lib>/<Suite>.<Test>.
+function(pdm_add_test lib)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  set(target ${lib}_tests)
+  add_executable(${target} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE pdm_build_flags pdm::testing ${ARG_DEPS} GTest::gmock)
+  gtest_discover_tests(${target}
+    TEST_PREFIX "${lib}/"
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,11 @@
+# common: the small pieces every library needs — errors that name their source, atomic file
+# writes, SHA-256, CSV reading, number formatting, progress output, provenance.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(fmt REQUIRED)
+
+configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+pdm_add_library(common
+  SOURCES src/error.cpp src/files.cpp src/sha256.cpp src/csv.cpp src/text.cpp src/progress.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+  PUBLIC_DEPS fmt::fmt
+  PRIVATE_DEPS OpenSSL::Crypto)

@@ -1,0 +1,42 @@
+#pragma once
+// A small RFC 4180 CSV reader: quoted fields with doubled quotes and embedded newlines, CRLF or
+// LF line ends, an optional UTF-8 byte-order mark, and the line number where each record starts
+// (for error messages). Malformed quoting is reported with file and line.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace pdm {
+
+struct CsvRecord {
+  std::vector<std::string> fields;
+  long line = 0;  ///< 1-based line where the record starts in the source text
+};
+
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<CsvRecord> rows;
+  /// Index of a header column, or nullopt.
+  std::optional<size_t> column(std::string_view name) const;
+};
+
+struct CsvOptions {
+  char delimiter = ',';
+  /// Lines starting with this character (outside quotes, at record start) are skipped.
+  std::optional<char> comment = '#';
+  bool skip_blank_lines = true;
+};
+
+/// Parses every record of `text`. `source` names the file in error messages.
+std::vector<CsvRecord> parse_csv_records(std::string_view text, std::string_view source,
+                                         const CsvOptions& options = {});
+
+/// Parses `text` whose first record is the header.
+CsvTable parse_csv_table(std::string_view text, std::string_view source,
+                         const CsvOptions& options = {});
+
+/// Quotes a field when it holds the delimiter, a quote or a line break.
+std::string csv_escape(std::string_view field, char delimiter = ',');
+
+}  // namespace pdm

@@ -1,0 +1,22 @@
+#include "pdm/common/error.h"
+
+namespace pdm {
+
+namespace {
+std::string join_location(const std::string& file, long line, const std::string& field,
+                          const std::string& message) {
+  std::string out;
+  if (!file.empty()) out += file;
+  if (line > 0) out += ":" + std::to_string(line);
+  if (!out.empty()) out += ": ";
+  if (!field.empty()) out += field + ": ";
+  out += message;
+  return out;
+}
+}  // namespace
+
+InputError::InputError(const std::string& file, long line, const std::string& field,
+                       const std::string& message)
+    : std::runtime_error(join_location(file, line, field, message)) {}
+
+}  // namespace pdm

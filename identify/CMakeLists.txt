@@ -1,0 +1,1 @@
+# identify: see DESIGN.md; filled in by its issue.

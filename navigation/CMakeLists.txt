@@ -1,0 +1,1 @@
+# navigation: see DESIGN.md; filled in by its issue.

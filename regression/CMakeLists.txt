@@ -1,0 +1,1 @@
+# regression: see DESIGN.md; filled in by its issue.

@@ -1,0 +1,1 @@
+# renderer: see DESIGN.md; filled in by its issue.

@@ -1,0 +1,1 @@
+# results: see DESIGN.md; filled in by its issue.

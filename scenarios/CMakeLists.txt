@@ -1,0 +1,1 @@
+# scenarios: see DESIGN.md; filled in by its issue.

@@ -1,0 +1,1 @@
+#include "pdm/sim/world.h"

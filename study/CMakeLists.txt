@@ -1,0 +1,1 @@
+# study: see DESIGN.md; filled in by its issue.

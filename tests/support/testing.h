@@ -1,0 +1,25 @@
+#pragma once
+// Test helpers shared by every library's tests.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace pdm::testing {
+
+/// A fresh, empty folder for the running test, removed when the test passes.
+std::filesystem::path temp_dir();
+/// The repository checkout (for scenario files and committed fixtures).
+std::filesystem::path source_dir();
+/// ../shared beside the checkout when present (CI always has it; a user's clone may not).
+std::optional<std::filesystem::path> shared_dir();
+/// The build tree (for the pdm binary in end-to-end tests).
+std::filesystem::path binary_dir();
+
+}  // namespace pdm::testing
+
+/// Skips the current test with a clear message when ../shared is absent.
+#define PDM_REQUIRE_SHARED()                                                        \
+  do {                                                                              \
+    if (!::pdm::testing::shared_dir())                                              \
+      GTEST_SKIP() << "../shared is not beside this checkout; test needs its data"; \
+  } while (0)
