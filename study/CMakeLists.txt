@@ -1,1 +1,12 @@
-# study: see DESIGN.md; filled in by its issue.
+# study: stimulus-set design (manifest), study plan, imports of rating exports, per-video labels,
+# the study database (SQLite). May use common, scenarios, sim, SQLite3, nlohmann-json.
+# The study site (site*.cpp, web engineer) adds its sources to the list below.
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
+pdm_add_library(study
+  SOURCES
+    src/manifest.cpp
+  PUBLIC_DEPS pdm::common
+  PRIVATE_DEPS nlohmann_json::nlohmann_json SQLite::SQLite3 tomlplusplus::tomlplusplus)
