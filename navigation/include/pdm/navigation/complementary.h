@@ -1,0 +1,80 @@
+#pragma once
+// Complementary robot parameters (paper, "Socially-Aware Robot Navigation"; DESIGN.md §3):
+//   d_des = mean_i (1 - d_i)                       (optionally weighted, the paper's future work)
+//   P_des = argmin c_robot(P)  s.t.  D · x(P) = d_des,  P inside the parameter box,
+// with c_robot(P) = sum_k w_k (x_k - x0_k)^2 in normalised units x = (P - default) / half_range.
+// The problem is a QP with one equality and box bounds; it is solved exactly by a breakpoint
+// search over the Lagrange multiplier (see docs/navigation.md).
+#include <optional>
+#include <span>
+#include <string>
+
+#include "pdm/common/motion_parameters.h"
+
+namespace pdm::navigation {
+
+/// Linear dominance model d = coefficients · x (the paper's PDM has no intercept).
+struct DominanceCoefficients {
+  MotionParameters coefficients{0.01, -0.07, -0.41, 0.05, 0.14};  ///< the paper's D
+  double intercept = 0.0;
+};
+
+/// d = intercept + D · normalize(P), not clamped.
+double predict_dominance(const DominanceCoefficients& model, const MotionParameters& parameters);
+
+/// Optional weighting of pedestrians when forming d_des (the paper weights all equally).
+struct DesiredDominanceWeighting {
+  double distance_scale_m = 0.0;  ///< > 0: weight exp(-distance / scale); 0: distance ignored
+  double field_of_view_rad =
+      0.0;  ///< > 0: pedestrians outside +-fov/2 of the heading get `outside_weight`
+  double outside_weight =
+      0.25;  ///< weight factor for pedestrians outside the field of view, in [0, 1]
+};
+
+struct ObservedPedestrian {
+  double dominance = 0.0;    ///< PDM dominance; clamped to [0, 1] before use
+  double distance_m = 0.0;   ///< distance from the robot
+  double bearing_rad = 0.0;  ///< angle between the robot's heading and the pedestrian, in [-pi, pi]
+};
+
+/// d_des = sum_i w_i (1 - clamp(d_i, 0, 1)) / sum_i w_i; w_i = 1 without weighting.
+/// Returns nullopt when there are no pedestrians (or all weights are zero).
+std::optional<double> desired_dominance(std::span<const ObservedPedestrian> pedestrians,
+                                        const DesiredDominanceWeighting& weighting = {});
+
+/// The robot: its nominal parameters, the cost weights and its mechanical limits.
+struct RobotProfile {
+  MotionParameters nominal = default_motion_parameters();  ///< P0, the robot's preferred settings
+  MotionParameters weights{1.0, 1.0, 1.0, 1.0, 1.0};       ///< w_k > 0 on normalised units
+  MotionParameters lower = {kMotionParameters[0].min, kMotionParameters[1].min,
+                            kMotionParameters[2].min, kMotionParameters[3].min,
+                            kMotionParameters[4].min};  ///< hard lower limits (physical units)
+  MotionParameters upper = {kMotionParameters[0].max, kMotionParameters[1].max,
+                            kMotionParameters[2].max, kMotionParameters[3].max,
+                            kMotionParameters[4].max};  ///< hard upper limits (physical units)
+  bool integer_max_neighbors = true;  ///< round Max Neighbors and re-solve the other four
+};
+
+/// Throws pdm::InputError naming the field when weights are not > 0, limits are not finite, a
+/// limit box is empty, or it does not meet the paper's parameter table.
+void validate(const RobotProfile& robot);
+
+struct ComplementarySolution {
+  MotionParameters parameters{};     ///< P_des, physical units, inside the limits
+  MotionParameters normalized{};     ///< x(P_des)
+  double requested_dominance = 0.0;  ///< d_des as asked
+  double achieved_dominance = 0.0;   ///< D · x(P_des) (+ intercept)
+  bool reachable = true;       ///< false: d_des outside [min, max] reachable inside the limits
+  double reachable_min = 0.0;  ///< smallest dominance the limits allow
+  double reachable_max = 0.0;  ///< largest dominance the limits allow
+  double cost = 0.0;           ///< sum_k w_k (x_k - x0_k)^2
+  double multiplier = 0.0;     ///< Lagrange multiplier of the equality
+  std::string note;            ///< one line when unreachable or rounding changed things
+};
+
+/// Solves the complementary-parameter QP exactly. When d_des cannot be reached inside the
+/// limits, returns the cost-optimal point at the nearest reachable dominance, reachable=false.
+ComplementarySolution solve_complementary(const DominanceCoefficients& model,
+                                          const RobotProfile& robot, double desired_dominance);
+
+}  // namespace pdm::navigation

@@ -1,0 +1,247 @@
+#include "pdm/navigation/complementary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "pdm/common/error.h"
+#include "pdm/common/text.h"
+
+namespace pdm::navigation {
+namespace {
+
+constexpr std::size_t kMaxNeighborsIndex = 1;
+
+struct Box {
+  MotionParameters lo{};
+  MotionParameters hi{};
+};
+
+double dot(const MotionParameters& a, const MotionParameters& b) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k)
+    s += a[k] * b[k];
+  return s;
+}
+
+double cost_of(const MotionParameters& x, const MotionParameters& x0, const MotionParameters& w) {
+  double c = 0.0;
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k)
+    c += w[k] * (x[k] - x0[k]) * (x[k] - x0[k]);
+  return c;
+}
+
+// Physical limits intersected with the paper's table, in normalised units.
+Box normalized_box(const RobotProfile& robot) {
+  Box box;
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
+    const auto& info = kMotionParameters[k];
+    const double lo = std::max(robot.lower[k], info.min);
+    const double hi = std::min(robot.upper[k], info.max);
+    box.lo[k] = (lo - info.default_value) / info.half_range();
+    box.hi[k] = (hi - info.default_value) / info.half_range();
+  }
+  return box;
+}
+
+struct RelaxedResult {
+  MotionParameters x{};
+  double multiplier = 0.0;
+  bool reachable = true;
+  double reach_min = 0.0;
+  double reach_max = 0.0;
+};
+
+MotionParameters x_of_lambda(double lambda, const MotionParameters& d, const MotionParameters& x0,
+                             const MotionParameters& w, const Box& box) {
+  MotionParameters x{};
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k)
+    x[k] = std::clamp(x0[k] - lambda * d[k] / w[k], box.lo[k], box.hi[k]);
+  return x;
+}
+
+// min sum w (x - x0)^2 s.t. d·x = target, lo <= x <= hi. The KKT point is x(lambda) =
+// clamp(x0 - lambda d / w); g(lambda) = d·x(lambda) is piecewise linear and non-increasing, with
+// breakpoints where a component meets a bound, so the root is found exactly on one segment.
+RelaxedResult solve_relaxed(const MotionParameters& d, const MotionParameters& x0,
+                            const MotionParameters& w, const Box& box, double target) {
+  RelaxedResult r;
+  MotionParameters x_max{};
+  MotionParameters x_min{};
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
+    const double fixed = std::clamp(x0[k], box.lo[k], box.hi[k]);
+    x_max[k] = d[k] > 0 ? box.hi[k] : d[k] < 0 ? box.lo[k] : fixed;
+    x_min[k] = d[k] > 0 ? box.lo[k] : d[k] < 0 ? box.hi[k] : fixed;
+  }
+  r.reach_max = dot(d, x_max);
+  r.reach_min = dot(d, x_min);
+  if (target >= r.reach_max || target <= r.reach_min) {
+    const bool high = target >= r.reach_max;
+    r.x = high ? x_max : x_min;
+    const double edge = high ? r.reach_max : r.reach_min;
+    // Within rounding of an edge counts as reached (the edge point satisfies it).
+    r.reachable = std::abs(target - edge) <= 1e-12 * (1.0 + std::abs(target));
+    r.multiplier =
+        high ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    if (r.reach_max == r.reach_min) r.multiplier = 0.0;
+    return r;
+  }
+
+  std::vector<double> breaks;
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
+    if (d[k] == 0.0) continue;
+    breaks.push_back((x0[k] - box.lo[k]) * w[k] / d[k]);
+    breaks.push_back((x0[k] - box.hi[k]) * w[k] / d[k]);
+  }
+  std::sort(breaks.begin(), breaks.end());
+  // g(breaks.front()) = reach_max and g(breaks.back()) = reach_min, so a bracketing pair exists.
+  std::size_t seg = 0;
+  while (seg + 1 < breaks.size() && dot(d, x_of_lambda(breaks[seg + 1], d, x0, w, box)) > target)
+    ++seg;
+  const double lambda_mid =
+      seg + 1 < breaks.size() ? 0.5 * (breaks[seg] + breaks[seg + 1]) : breaks[seg];
+  // On the segment the free set is fixed; solve the linear equation for lambda on it directly.
+  double free_curvature = 0.0;
+  double rest = 0.0;
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
+    const double v = x0[k] - lambda_mid * d[k] / w[k];
+    if (d[k] != 0.0 && v > box.lo[k] && v < box.hi[k]) {
+      free_curvature += d[k] * d[k] / w[k];
+      rest += d[k] * x0[k];
+    } else {
+      rest += d[k] * std::clamp(v, box.lo[k], box.hi[k]);
+    }
+  }
+  r.multiplier = free_curvature > 0.0 ? (rest - target) / free_curvature : breaks[seg];
+  r.x = x_of_lambda(r.multiplier, d, x0, w, box);
+  return r;
+}
+
+std::string fmt3(double v) {
+  return format_fixed(v, 3);
+}
+
+}  // namespace
+
+double predict_dominance(const DominanceCoefficients& model, const MotionParameters& parameters) {
+  return model.intercept + dot(model.coefficients, normalize_motion_parameters(parameters));
+}
+
+std::optional<double> desired_dominance(std::span<const ObservedPedestrian> pedestrians,
+                                        const DesiredDominanceWeighting& weighting) {
+  double sum_w = 0.0;
+  double sum = 0.0;
+  for (const auto& p : pedestrians) {
+    double w = 1.0;
+    if (weighting.distance_scale_m > 0.0) w *= std::exp(-p.distance_m / weighting.distance_scale_m);
+    if (weighting.field_of_view_rad > 0.0 &&
+        std::abs(p.bearing_rad) > 0.5 * weighting.field_of_view_rad)
+      w *= weighting.outside_weight;
+    sum_w += w;
+    sum += w * (1.0 - std::clamp(p.dominance, 0.0, 1.0));
+  }
+  if (sum_w <= 0.0) return std::nullopt;
+  return sum / sum_w;
+}
+
+void validate(const RobotProfile& robot) {
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
+    const auto& info = kMotionParameters[k];
+    const std::string key(info.key);
+    if (!std::isfinite(robot.weights[k]) || robot.weights[k] <= 0.0)
+      throw InputError("", 0, "weights." + key,
+                       "expected a finite number > 0, got " + format_double(robot.weights[k]));
+    if (!std::isfinite(robot.nominal[k]))
+      throw InputError("", 0, "nominal." + key, "expected a finite number");
+    if (!std::isfinite(robot.lower[k]) || !std::isfinite(robot.upper[k]))
+      throw InputError("", 0, "limits." + key, "expected finite limits");
+    const double lo = std::max(robot.lower[k], info.min);
+    const double hi = std::min(robot.upper[k], info.max);
+    if (lo > hi)
+      throw InputError("", 0, "limits." + key,
+                       "limits [" + format_double(robot.lower[k]) + ", " +
+                           format_double(robot.upper[k]) + "] do not meet the parameter range [" +
+                           format_double(info.min) + ", " + format_double(info.max) + "]");
+    if (k == kMaxNeighborsIndex && robot.integer_max_neighbors && std::ceil(lo) > std::floor(hi))
+      throw InputError("", 0, "limits." + key, "no integer inside the limits");
+  }
+}
+
+ComplementarySolution solve_complementary(const DominanceCoefficients& model,
+                                          const RobotProfile& robot, double desired) {
+  validate(robot);
+  if (!std::isfinite(desired)) throw InputError("", 0, "d_des", "expected a finite dominance");
+  const MotionParameters x0 = normalize_motion_parameters(robot.nominal);
+  const MotionParameters& d = model.coefficients;
+  const double target = desired - model.intercept;
+  const Box box = normalized_box(robot);
+
+  auto finish = [&](const RelaxedResult& r, const Box& used) {
+    ComplementarySolution s;
+    s.normalized = r.x;
+    s.parameters = denormalize_motion_parameters(r.x);
+    for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
+      // Keep the physical value inside its limits despite the round trip through x.
+      const double lo =
+          kMotionParameters[k].default_value + used.lo[k] * kMotionParameters[k].half_range();
+      const double hi =
+          kMotionParameters[k].default_value + used.hi[k] * kMotionParameters[k].half_range();
+      s.parameters[k] = std::clamp(s.parameters[k], std::min(lo, hi), std::max(lo, hi));
+    }
+    s.requested_dominance = desired;
+    s.achieved_dominance = model.intercept + dot(d, r.x);
+    s.reachable = r.reachable;
+    s.cost = cost_of(r.x, x0, robot.weights);
+    s.multiplier = r.multiplier;
+    return s;
+  };
+
+  const RelaxedResult relaxed = solve_relaxed(d, x0, robot.weights, box, target);
+  ComplementarySolution best = finish(relaxed, box);
+  best.reachable_min = relaxed.reach_min + model.intercept;
+  best.reachable_max = relaxed.reach_max + model.intercept;
+
+  if (robot.integer_max_neighbors) {
+    // Max Neighbors is an integer: every admissible integer (at most 40) is tried with the other
+    // four solved exactly; the cheapest one that reaches d_des wins (nearest reach otherwise).
+    const auto& info = kMotionParameters[kMaxNeighborsIndex];
+    const double lo = std::max(robot.lower[kMaxNeighborsIndex], info.min);
+    const double hi = std::min(robot.upper[kMaxNeighborsIndex], info.max);
+    std::optional<ComplementarySolution> chosen;
+    double reach_min = std::numeric_limits<double>::infinity();
+    double reach_max = -std::numeric_limits<double>::infinity();
+    for (double n = std::ceil(lo); n <= std::floor(hi); n += 1.0) {
+      Box fixed = box;
+      fixed.lo[kMaxNeighborsIndex] = fixed.hi[kMaxNeighborsIndex] =
+          (n - info.default_value) / info.half_range();
+      const RelaxedResult r = solve_relaxed(d, x0, robot.weights, fixed, target);
+      reach_min = std::min(reach_min, r.reach_min);
+      reach_max = std::max(reach_max, r.reach_max);
+      ComplementarySolution s = finish(r, fixed);
+      s.parameters[kMaxNeighborsIndex] = n;
+      const double gap = std::abs(s.achieved_dominance - desired);
+      if (!chosen) {
+        chosen = s;
+        continue;
+      }
+      const double best_gap = std::abs(chosen->achieved_dominance - desired);
+      const bool better = s.reachable != chosen->reachable ? s.reachable
+                          : s.reachable                    ? s.cost < chosen->cost
+                          : gap != best_gap                ? gap < best_gap
+                                                           : s.cost < chosen->cost;
+      if (better) chosen = s;
+    }
+    best = *chosen;
+    best.reachable_min = reach_min + model.intercept;
+    best.reachable_max = reach_max + model.intercept;
+  }
+  if (!best.reachable)
+    best.note = "d_des " + fmt3(desired) + " is outside the reachable range [" +
+                fmt3(best.reachable_min) + ", " + fmt3(best.reachable_max) +
+                "] inside the robot's limits; using " + fmt3(best.achieved_dominance);
+  return best;
+}
+
+}  // namespace pdm::navigation

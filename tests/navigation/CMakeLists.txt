@@ -1,0 +1,1 @@
+pdm_add_test(navigation SOURCES complementary_test.cpp DEPS pdm::navigation)
