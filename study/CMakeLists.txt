@@ -7,6 +7,8 @@ find_package(tomlplusplus REQUIRED)
 
 pdm_add_library(study
   SOURCES
+    src/design.cpp
     src/manifest.cpp
+    src/plan.cpp
   PUBLIC_DEPS pdm::common
   PRIVATE_DEPS nlohmann_json::nlohmann_json SQLite::SQLite3 tomlplusplus::tomlplusplus)

@@ -1,0 +1,4 @@
+find_package(nlohmann_json 3.11 REQUIRED)
+pdm_add_test(study
+  SOURCES design_test.cpp plan_test.cpp
+  DEPS pdm::study nlohmann_json::nlohmann_json)
