@@ -12,9 +12,9 @@ class World;
 
 struct Trajectory {
   std::size_t agent_count = 0;
-  std::vector<double> times_s;  ///< one per frame
-  std::vector<Vec2> positions;  ///< [frame * agent_count + agent]
-  std::vector<Vec2> velocities; ///< same layout
+  std::vector<double> times_s;   ///< one per frame
+  std::vector<Vec2> positions;   ///< [frame * agent_count + agent]
+  std::vector<Vec2> velocities;  ///< same layout
 
   std::size_t frame_count() const { return times_s.size(); }
   Vec2 position(std::size_t frame, std::size_t agent) const {

@@ -18,9 +18,9 @@ namespace pdm::sim {
 
 /// Per-agent ORCA settings. Units in the names; ranges are what validate() accepts.
 struct AgentSettings {
-  float neighbor_dist_m = 15.0F;      ///< neighborDist: max centre distance of considered agents, > 0
-  int max_neighbors = 10;             ///< maxNeighbors: at most this many nearest agents, >= 0
-  float time_horizon_s = 10.0F;       ///< timeHorizon ("planning horizon") w.r.t. agents, > 0
+  float neighbor_dist_m = 15.0F;  ///< neighborDist: max centre distance of considered agents, > 0
+  int max_neighbors = 10;         ///< maxNeighbors: at most this many nearest agents, >= 0
+  float time_horizon_s = 10.0F;   ///< timeHorizon ("planning horizon") w.r.t. agents, > 0
   float time_horizon_obst_s = 10.0F;  ///< timeHorizonObst w.r.t. obstacles, > 0
   float radius_m = 1.5F;              ///< ORCA radius (personal space), > 0
   float max_speed_mps = 2.0F;         ///< hard speed cap, >= 0
@@ -30,9 +30,12 @@ struct AgentSettings {
   std::optional<float> obstacle_radius_m;
 };
 
+/// Throws std::invalid_argument naming the first field outside its range (NaN is never valid).
+void validate_agent_settings(const AgentSettings& settings);
+
 struct WorldSettings {
   float time_step_s = 0.25F;  ///< dt, > 0
-  int threads = 1;            ///< worker threads for the per-agent loop (>= 1); results do not depend on it
+  int threads = 1;  ///< worker threads for the per-agent loop (>= 1); results do not depend on it
 };
 
 /// Handles issued by one World in creation order.
@@ -101,7 +104,7 @@ class World {
   std::vector<AgentId> neighbors(AgentId agent) const;
 
   float time_step_s() const;
-  double time_s() const;       ///< simulated time (steps * dt, accumulated in double)
+  double time_s() const;  ///< simulated time (steps * dt, accumulated in double)
   std::int64_t step_count() const;
   int threads() const;
 

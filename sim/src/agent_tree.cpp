@@ -1,0 +1,73 @@
+#include "agent_tree.h"
+
+#include <utility>
+
+namespace pdm::sim::detail {
+
+void AgentTree::build(std::span<const Vec2> positions) {
+  if (entries_.size() < positions.size()) {
+    for (std::size_t i = entries_.size(); i < positions.size(); ++i) {
+      entries_.push_back({Vec2(), static_cast<std::uint32_t>(i)});
+    }
+    nodes_.resize(2 * entries_.size() - 1);
+  }
+  for (Entry& e : entries_)
+    e.position = positions[e.index];
+  if (!entries_.empty()) build_recursive(0, static_cast<std::uint32_t>(entries_.size()), 0);
+}
+
+std::vector<std::uint32_t> AgentTree::order() const {
+  std::vector<std::uint32_t> out;
+  out.reserve(entries_.size());
+  for (const Entry& e : entries_)
+    out.push_back(e.index);
+  return out;
+}
+
+void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node_index) {
+  Node& node = nodes_[node_index];
+  node.begin = begin;
+  node.end = end;
+  node.min_x = node.max_x = entries_[begin].position.x;
+  node.min_y = node.max_y = entries_[begin].position.y;
+  for (std::uint32_t i = begin + 1; i < end; ++i) {
+    const Vec2 p = entries_[i].position;
+    node.max_x = std::max(node.max_x, p.x);
+    node.min_x = std::min(node.min_x, p.x);
+    node.max_y = std::max(node.max_y, p.y);
+    node.min_y = std::min(node.min_y, p.y);
+  }
+  if (end - begin <= kMaxLeafSize) return;
+
+  // Split across the longer side (x only when strictly wider) at the box midpoint.
+  const bool vertical = node.max_x - node.min_x > node.max_y - node.min_y;
+  const float split =
+      vertical ? 0.5F * (node.max_x + node.min_x) : 0.5F * (node.max_y + node.min_y);
+  const auto coord = [vertical](const Entry& e) { return vertical ? e.position.x : e.position.y; };
+  std::uint32_t left = begin;
+  std::uint32_t right = end;
+  while (left < right) {
+    while (left < right && coord(entries_[left]) < split)
+      ++left;
+    while (right > left && coord(entries_[right - 1]) >= split)
+      --right;
+    if (left < right) {
+      std::swap(entries_[left], entries_[right - 1]);
+      ++left;
+      --right;
+    }
+  }
+  if (left == begin) {
+    // Everything on one side (coincident points): force one agent left.
+    ++left;
+    ++right;
+  }
+  node.left = node_index + 1;
+  node.right = node_index + 2 * (left - begin);
+  const std::uint32_t left_child = node.left;
+  const std::uint32_t right_child = node.right;
+  build_recursive(begin, left, left_child);
+  build_recursive(left, end, right_child);
+}
+
+}  // namespace pdm::sim::detail

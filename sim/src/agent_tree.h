@@ -1,0 +1,111 @@
+#pragma once
+// The agent kd-tree, built and searched exactly as RVO2's KdTree: a persistent agent order that is
+// re-partitioned in place every step (so ties between equal distances resolve the same way as in
+// the reference), leaves of at most 10 agents, midpoint split of the longer box side, and a query
+// that visits the nearer child first. Positions are copied into tree order so leaf scans read
+// contiguous memory.
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "geometry.h"
+#include "pdm/sim/vector2.h"
+
+namespace pdm::sim::detail {
+
+/// One entry of a k-nearest list.
+struct AgentNeighbor {
+  float dist_sq = 0.0F;  ///< [m^2]
+  std::uint32_t index = 0;
+};
+
+/// RVO2's insertAgentNeighbor over a caller-owned buffer of `capacity` slots.
+struct NeighborList {
+  AgentNeighbor* data = nullptr;
+  std::uint32_t size = 0;
+  std::uint32_t capacity = 0;
+
+  /// Inserts when strictly closer than the range; shrinks the range once the list is full.
+  void insert(std::uint32_t index, float dist_sq, float& range_sq) {
+    if (!(dist_sq < range_sq)) return;
+    if (size < capacity) ++size;
+    std::uint32_t i = size - 1;
+    while (i != 0 && dist_sq < data[i - 1].dist_sq) {
+      data[i] = data[i - 1];
+      --i;
+    }
+    data[i] = {dist_sq, index};
+    if (size == capacity) range_sq = data[size - 1].dist_sq;
+  }
+};
+
+class AgentTree {
+ public:
+  static constexpr std::uint32_t kMaxLeafSize = 10;
+
+  /// Appends agents new since the last build, refreshes positions, re-partitions in place.
+  void build(std::span<const Vec2> positions);
+
+  /// The k nearest agents (k = list.capacity) within sqrt(range_sq) of agent `self`.
+  void query(std::uint32_t self, Vec2 position, float range_sq, NeighborList& list) const {
+    if (!entries_.empty()) query_recursive(0, self, position, range_sq, list);
+  }
+
+  /// Agent indices in the tree's current (persistent) order.
+  std::vector<std::uint32_t> order() const;
+
+ private:
+  struct Entry {
+    Vec2 position;
+    std::uint32_t index = 0;
+  };
+  struct Node {
+    std::uint32_t begin = 0;
+    std::uint32_t end = 0;
+    std::uint32_t left = 0;
+    std::uint32_t right = 0;
+    float min_x = 0.0F;
+    float max_x = 0.0F;
+    float min_y = 0.0F;
+    float max_y = 0.0F;
+  };
+
+  void build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node);
+
+  // Squared distance from p to the node's box, summed in RVO2's order.
+  static float box_dist_sq(const Node& n, Vec2 p) {
+    return sqr(std::max(0.0F, n.min_x - p.x)) + sqr(std::max(0.0F, p.x - n.max_x)) +
+           sqr(std::max(0.0F, n.min_y - p.y)) + sqr(std::max(0.0F, p.y - n.max_y));
+  }
+
+  void query_recursive(std::uint32_t node_index, std::uint32_t self, Vec2 p, float& range_sq,
+                       NeighborList& list) const {
+    const Node& node = nodes_[node_index];
+    if (node.end - node.begin <= kMaxLeafSize) {
+      for (std::uint32_t i = node.begin; i < node.end; ++i) {
+        const Entry& e = entries_[i];
+        if (e.index != self) list.insert(e.index, abs_sq(p - e.position), range_sq);
+      }
+      return;
+    }
+    const float dist_sq_left = box_dist_sq(nodes_[node.left], p);
+    const float dist_sq_right = box_dist_sq(nodes_[node.right], p);
+    // The range is re-read after the first child, which may have shrunk it.
+    if (dist_sq_left < dist_sq_right) {
+      if (dist_sq_left < range_sq) {
+        query_recursive(node.left, self, p, range_sq, list);
+        if (dist_sq_right < range_sq) query_recursive(node.right, self, p, range_sq, list);
+      }
+    } else if (dist_sq_right < range_sq) {
+      query_recursive(node.right, self, p, range_sq, list);
+      if (dist_sq_left < range_sq) query_recursive(node.left, self, p, range_sq, list);
+    }
+  }
+
+  std::vector<Entry> entries_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace pdm::sim::detail
