@@ -1,0 +1,73 @@
+#pragma once
+// PDM model files (JSON, format "pdmkit-pdm-model", docs/model.md): the coefficients by
+// parameter key, the form, the normalisation, the fitted data's hash and fit statistics.
+// The paper's model is built in under the name "paper".
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "pdm/common/motion_parameters.h"
+#include "pdm/regression/fit.h"
+
+namespace pdm::regression {
+
+inline constexpr std::string_view kModelFormat = "pdmkit-pdm-model";
+inline constexpr int kModelFormatVersion = 1;
+
+struct FitStatistics {
+  double rss = 0;
+  double sigma = 0;
+  double r2_uncentred = 0;
+  double r2_centred = 0;
+  double df_residual = 0;
+};
+
+/// Coefficients of one fit (the pooled one, or one scenario's).
+struct ModelCoefficients {
+  std::array<double, 5> d{};  ///< D in DESIGN.md §2 order
+  double intercept = 0;
+};
+
+struct Model {
+  std::string name;  ///< "paper" for the built-in one; otherwise free text
+  FitForm form = FitForm::no_intercept;
+  double lambda = 0;
+  ModelCoefficients coefficients;
+  MotionParameters defaults = default_motion_parameters();
+  MotionParameters half_ranges{};  ///< filled from the table by default
+  std::string data_sha256;         ///< empty when unknown (the paper's model)
+  int n = 0;                       ///< videos fitted
+  std::optional<FitStatistics> statistics;
+  std::optional<double> loocv_mae;
+  std::optional<double> loocv_rmse;
+  std::map<std::string, ModelCoefficients> per_scenario;  ///< only with --per-scenario
+  std::string tool_version;
+  std::string source;  ///< where it was loaded from (not written)
+
+  Model();
+  /// x_k = (P_k - default_k) / half_range_k with this model's normalisation.
+  MotionParameters normalise(const MotionParameters& p) const;
+  /// Raw d = b0 + D · x (not clamped). `scenario` selects a per-scenario fit when present.
+  double predict(const MotionParameters& p, std::string_view scenario = {}) const;
+};
+
+/// Builds a model from a fit (and optional LOOCV / per-scenario fits).
+Model model_from_fit(const FitResult& fit, const Dataset& data, const LoocvResult* loocv,
+                     std::span<const ScenarioFit> per_scenario = {});
+
+/// Serialises with a fixed key order and shortest round-trip floats (byte-stable).
+std::string model_to_json(const Model& model);
+/// Parses and validates; throws InputError naming `source` and the field on any problem,
+/// including another format or format_version.
+Model model_from_json(std::string_view text, std::string_view source);
+/// "paper" (built in) or a path to a model file.
+Model load_model(const std::string& name_or_path);
+/// The built-in paper model: D = (0.01, -0.07, -0.41, 0.05, 0.14), LOOCV MAE 0.15, n = 48.
+Model paper_model();
+
+/// d clamped to [0, 1], for uses that need a [0, 1] quantity (e.g. the synthetic panel's truth).
+double clamp_dominance(double d);
+
+}  // namespace pdm::regression
