@@ -4,8 +4,10 @@ find_package(CLI11 REQUIRED)
 add_executable(pdm
   main.cpp
   # verbs (one file each; keep this list sorted)
+  vehicle.cpp
 )
 target_include_directories(pdm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pdm PRIVATE pdm_build_flags CLI11::CLI11 pdm::common)
+target_link_libraries(pdm PRIVATE pdm::navigation)
 set_target_properties(pdm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS pdm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -20,7 +20,7 @@ namespace {
 
 void register_all(CLI::App& app) {
   // Verb registrations (one per verb file), in the order `pdm --help` lists them.
-  (void)app;
+  register_vehicle(app);
 }
 
 }  // namespace

@@ -13,4 +13,5 @@ namespace pdm::cli {
 CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description);
 
 // One line per verb file; the list in main.cpp calls them in this order.
+void register_vehicle(CLI::App& app);  // vehicle.cpp: `vehicle`
 }  // namespace pdm::cli

@@ -1,0 +1,3 @@
+pdm_add_test(scenarios
+  SOURCES parse_test.cpp
+  DEPS pdm::scenarios)
