@@ -6,3 +6,5 @@ function(pdm_add_bench name)
   target_link_libraries(${name} PRIVATE pdm_build_flags benchmark::benchmark ${ARG_DEPS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()
+
+pdm_add_bench(sim_bench SOURCES sim_bench.cpp DEPS pdm::sim)

@@ -4,10 +4,12 @@ find_package(CLI11 REQUIRED)
 add_executable(pdm
   main.cpp
   # verbs (one file each; keep this list sorted)
+  study_site.cpp
   vehicle.cpp
 )
 target_include_directories(pdm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pdm PRIVATE pdm_build_flags CLI11::CLI11 pdm::common)
 target_link_libraries(pdm PRIVATE pdm::navigation)
+target_link_libraries(pdm PRIVATE pdm::study)
 set_target_properties(pdm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS pdm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

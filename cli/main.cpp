@@ -20,6 +20,7 @@ namespace {
 
 void register_all(CLI::App& app) {
   // Verb registrations (one per verb file), in the order `pdm --help` lists them.
+  register_study_site(app);
   register_vehicle(app);
 }
 

@@ -10,5 +10,10 @@ pdm_add_library(study
     src/design.cpp
     src/manifest.cpp
     src/plan.cpp
+    src/site.cpp
+    src/site_mturk.cpp
   PUBLIC_DEPS pdm::common
   PRIVATE_DEPS nlohmann_json::nlohmann_json SQLite::SQLite3 tomlplusplus::tomlplusplus)
+# The site generator finds web/ (page sources, node_modules) beside the source tree by default.
+set_source_files_properties(src/site.cpp PROPERTIES
+  COMPILE_DEFINITIONS "PDM_WEB_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}/web\"")

@@ -14,6 +14,14 @@ void AgentTree::build(std::span<const Vec2> positions) {
   for (Entry& e : entries_)
     e.position = positions[e.index];
   if (!entries_.empty()) build_recursive(0, static_cast<std::uint32_t>(entries_.size()), 0);
+  xs_.resize(entries_.size());
+  ys_.resize(entries_.size());
+  ids_.resize(entries_.size());
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    xs_[i] = entries_[i].position.x;
+    ys_[i] = entries_[i].position.y;
+    ids_[i] = entries_[i].index;
+  }
 }
 
 std::vector<std::uint32_t> AgentTree::order() const {

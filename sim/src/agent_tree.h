@@ -84,10 +84,7 @@ class AgentTree {
                        NeighborList& list) const {
     const Node& node = nodes_[node_index];
     if (node.end - node.begin <= kMaxLeafSize) {
-      for (std::uint32_t i = node.begin; i < node.end; ++i) {
-        const Entry& e = entries_[i];
-        if (e.index != self) list.insert(e.index, abs_sq(p - e.position), range_sq);
-      }
+      scan_leaf(node, self, p, range_sq, list);
       return;
     }
     const float dist_sq_left = box_dist_sq(nodes_[node.left], p);
@@ -104,8 +101,33 @@ class AgentTree {
     }
   }
 
-  std::vector<Entry> entries_;
+  // Distances first (a loop the compiler vectorises: same operations, same bits), then the
+  // insertions in tree order with the range held in a register.
+  void scan_leaf(const Node& node, std::uint32_t self, Vec2 p, float& range_sq,
+                 NeighborList& list) const {
+    const std::uint32_t count = node.end - node.begin;
+    const float* xs = xs_.data() + node.begin;
+    const float* ys = ys_.data() + node.begin;
+    const std::uint32_t* ids = ids_.data() + node.begin;
+    float dist_sq[kMaxLeafSize];
+    for (std::uint32_t k = 0; k < count; ++k) {
+      const float dx = p.x - xs[k];
+      const float dy = p.y - ys[k];
+      dist_sq[k] = dx * dx + dy * dy;
+    }
+    float range = range_sq;
+    for (std::uint32_t k = 0; k < count; ++k) {
+      if (dist_sq[k] < range && ids[k] != self) list.insert(ids[k], dist_sq[k], range);
+    }
+    range_sq = range;
+  }
+
+  std::vector<Entry> entries_;  // persistent order, partitioned in place
   std::vector<Node> nodes_;
+  // Entries' coordinates and ids in tree order, copied after each build for the leaf scans.
+  std::vector<float> xs_;
+  std::vector<float> ys_;
+  std::vector<std::uint32_t> ids_;
 };
 
 }  // namespace pdm::sim::detail

@@ -110,18 +110,18 @@ struct World::Impl {
     }
   }
 
-  void apply_goals() {
-    for (std::size_t i = 0; i < positions.size(); ++i) {
-      if (!goals[i]) continue;
-      // As RVO2's Circle example: normalise (multiply by 1/|v|), then scale to the speed.
-      Vec2 goal_vector = *goals[i] - positions[i];
-      const float speed = agent_settings[i].pref_speed_mps;
-      if (abs_sq(goal_vector) > detail::sqr(speed)) goal_vector = normalize(goal_vector) * speed;
-      pref_velocities[i] = goal_vector;
-    }
+  // Preferred velocity from the goal. Reads only agent i's own state, so it runs inside the
+  // parallel loop. As RVO2's Circle example: normalise (multiply by 1/|v|), then scale.
+  void apply_goal(std::uint32_t i) {
+    if (!goals[i]) return;
+    Vec2 goal_vector = *goals[i] - positions[i];
+    const float speed = agent_settings[i].pref_speed_mps;
+    if (abs_sq(goal_vector) > detail::sqr(speed)) goal_vector = normalize(goal_vector) * speed;
+    pref_velocities[i] = goal_vector;
   }
 
   void compute_agent(std::uint32_t i, Scratch& s) {
+    apply_goal(i);
     const AgentSettings& a = agent_settings[i];
     detail::SelfParams self;
     self.position = positions[i];
@@ -157,29 +157,46 @@ struct World::Impl {
                                                self.pref_velocity, s.proj_lines);
   }
 
-  void compute_new_velocities() {
+  Scratch& thread_scratch() {
+#ifdef _OPENMP
+    return scratch[static_cast<std::size_t>(omp_get_thread_num())];
+#else
+    return scratch[0];
+#endif
+  }
+
+  void move_agent(std::size_t i, float dt) {
+    velocities[i] = new_velocities[i];
+    positions[i] += velocities[i] * dt;
+  }
+
+  // One parallel region: all new velocities from the frozen state, a barrier (end of the first
+  // loop), then, when `move` is set, everyone moves. Each iteration writes only its own agent.
+  void run(bool move) {
     prepare();
-    apply_goals();
     agent_tree.build(positions);  // serial: the in-place partition order is part of the result
     const auto n = static_cast<std::int64_t>(positions.size());
     const int threads = settings.threads;
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-    for (std::int64_t i = 0; i < n; ++i) {
-#ifdef _OPENMP
-      Scratch& s = scratch[static_cast<std::size_t>(omp_get_thread_num())];
-#else
-      Scratch& s = scratch[0];
-#endif
-      compute_agent(static_cast<std::uint32_t>(i), s);
+    const float dt = settings.time_step_s;
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+      Scratch& s = thread_scratch();
+#pragma omp for schedule(static)
+      for (std::int64_t i = 0; i < n; ++i)
+        compute_agent(static_cast<std::uint32_t>(i), s);
+      if (move) {
+#pragma omp for schedule(static)
+        for (std::int64_t i = 0; i < n; ++i)
+          move_agent(static_cast<std::size_t>(i), dt);
+      }
     }
+    if (move) advance_clock();
   }
 
   void apply_new_velocities() {
     const float dt = settings.time_step_s;
-    for (std::size_t i = 0; i < positions.size(); ++i) {
-      velocities[i] = new_velocities[i];
-      positions[i] += velocities[i] * dt;
-    }
+    for (std::size_t i = 0; i < positions.size(); ++i)
+      move_agent(i, dt);
     advance_clock();
   }
 
@@ -280,11 +297,10 @@ void World::set_threads(int threads) {
 }
 
 void World::step() {
-  impl_->compute_new_velocities();
-  impl_->apply_new_velocities();
+  impl_->run(true);
 }
 void World::compute_new_velocities() {
-  impl_->compute_new_velocities();
+  impl_->run(false);
 }
 void World::apply_new_velocities() {
   impl_->apply_new_velocities();

@@ -1,0 +1,89 @@
+// pdm study site: builds the static web perception study (jsPsych) from a stimulus set and a plan.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "pdm/common/error.h"
+#include "pdm/study/site.h"
+#include "verbs.h"
+
+namespace pdm::cli {
+
+namespace {
+
+struct SiteArgs {
+  std::string set_dir, plan, out, web_dir, mode_default = "local", prolific_code, attention,
+                                           data_url, site_url, consent,
+                                           title = "Walking behaviour study";
+  bool copy_media = false;
+};
+
+void run_site(const SiteArgs& a) {
+  study::SiteOptions o;
+  o.set_dir = a.set_dir;
+  o.plan_path = a.plan;
+  o.out_dir = a.out;
+  o.web_dir = a.web_dir;
+  const auto mode = study::parse_site_mode(a.mode_default);
+  if (!mode)
+    throw InputError("", 0, "--mode-default",
+                     "expected mturk, prolific or local, got \"" + a.mode_default + "\"");
+  o.mode_default = *mode;
+  o.prolific_code = a.prolific_code;
+  if (!a.attention.empty()) o.attention = study::parse_attention_check(a.attention);
+  o.data_url = a.data_url;
+  o.site_url = a.site_url;
+  o.consent_html = a.consent;
+  o.title = a.title;
+  o.copy_media = a.copy_media;
+
+  const study::SiteSummary s = study::build_site(o);
+  std::printf("study site: %s (%d slots, %d videos, %.1f MB, %d hard-linked; default mode %s)\n",
+              s.out_dir.string().c_str(), s.slots, s.videos,
+              static_cast<double>(s.media_bytes) / 1e6, s.hard_linked, a.mode_default.c_str());
+  std::string libs;
+  for (const auto& l : s.libraries)
+    libs += (libs.empty() ? "" : ", ") + l;
+  std::printf("libraries: %s\n", libs.c_str());
+  for (const auto& w : s.warnings)
+    std::printf("warning: %s\n", w.c_str());
+}
+
+}  // namespace
+
+void register_study_site(CLI::App& app) {
+  auto& study = noun(app, "study", "perception study: plan, web site, imports, labels");
+  auto args = std::make_shared<SiteArgs>();
+  auto* cmd = study.add_subcommand(
+      "site",
+      "build the static jsPsych study site (index.html, lib/, media/, study.json, mturk/) from a "
+      "stimulus set and a plan; runs on MTurk, Prolific or in the lab with no CDN");
+  cmd->add_option("set", args->set_dir, "stimulus set folder (manifest.json and videos)")
+      ->required();
+  cmd->add_option("--plan", args->plan, "study plan CSV (slot,scenario,videos)")->required();
+  cmd->add_option("-o,--output", args->out, "site folder to write (an older site is replaced)")
+      ->required();
+  cmd->add_option("--mode-default", args->mode_default,
+                  "mode when the URL names none: mturk, prolific or local")
+      ->capture_default_str();
+  cmd->add_option("--prolific-code", args->prolific_code,
+                  "Prolific completion code (redirect to app.prolific.com ...?cc=CODE)");
+  cmd->add_option("--attention", args->attention,
+                  "attention check as \"text|expected answer\" (answer 1-5 or a scale label: "
+                  "asked as a Likert row; otherwise a text field); default: choose \"Agree\"");
+  cmd->add_option("--data-url", args->data_url,
+                  "Prolific mode: POST the site export JSON here before the redirect (https)");
+  cmd->add_option("--site-url", args->site_url,
+                  "public https address of index.html, used in mturk/layout.html and "
+                  "mturk/external_question.xml (default: a placeholder)");
+  cmd->add_option("--consent", args->consent, "HTML fragment file for the consent page");
+  cmd->add_option("--title", args->title, "page title")->capture_default_str();
+  cmd->add_option("--web-dir", args->web_dir,
+                  "pdmkit's web/ folder with site/ and node_modules/ (default: $PDM_WEB_DIR, "
+                  "then the source tree's web/)");
+  cmd->add_flag("--copy-media", args->copy_media,
+                "copy the videos instead of hard-linking them when possible");
+  cmd->callback([args] { run_site(*args); });
+}
+
+}  // namespace pdm::cli
