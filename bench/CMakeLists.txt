@@ -8,3 +8,4 @@ function(pdm_add_bench name)
 endfunction()
 
 pdm_add_bench(sim_bench SOURCES sim_bench.cpp DEPS pdm::sim)
+pdm_add_bench(renderer_bench SOURCES renderer_bench.cpp DEPS pdm::renderer)
