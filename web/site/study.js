@@ -81,12 +81,16 @@
       ctx.study_id = turk.hitId || "";
       ctx.session_id = turk.assignmentId || "";
       if (ctx.preview) return ctx;
+      if (!ctx.participant || !ctx.session_id)
+        return { error: "This page was opened without MTurk's workerId and assignmentId parameters." };
       if (!turk.turkSubmitTo && param("submit") !== "parent")
         return { error: "This page was opened without MTurk's turkSubmitTo parameter." };
     } else if (mode === "prolific") {
       ctx.participant = param("PROLIFIC_PID");
       ctx.study_id = param("STUDY_ID");
       ctx.session_id = param("SESSION_ID");
+      if (!ctx.participant)
+        return { error: "This page was opened without Prolific's PROLIFIC_PID parameter." };
     } else {
       ctx.participant = local_participant || "";
       ctx.study_id = param("study");

@@ -184,6 +184,7 @@ describe("study site in headless Chromium", { skip: missing ? "skipped: " + miss
         const file = await download;
         assert.equal(file.suggestedFilename(), "pdmkit-LAB-07-slot3.json");
         const exp = JSON.parse(fs.readFileSync(await file.path(), "utf8"));
+        if (process.env.PDM_EXPORT_DUMP) fs.writeFileSync(process.env.PDM_EXPORT_DUMP, JSON.stringify(exp, null, 1));
         check_export(exp, slot, answers, { mode: "local", participant: "LAB-07", study_id: "", session_id: "" });
         assert.deepEqual(exp.attention, { passed: false, response: "Disagree" });
         assert.deepEqual(exp.demographics, { age: 52, gender: "prefer not to say" });
@@ -195,7 +196,7 @@ describe("study site in headless Chromium", { skip: missing ? "skipped: " + miss
       }
     });
 
-  test("a slot that is not in the plan stops with a message naming it", { timeout: 60000 }, async () => {
+  test("a slot not in the plan, or a missing platform id, stops with a message", { timeout: 60000 }, async () => {
     const ctx = await new_context(browser);
     try {
       const page = await ctx.newPage();
@@ -203,6 +204,9 @@ describe("study site in headless Chromium", { skip: missing ? "skipped: " + miss
       const text = await page.textContent("#pdm-fatal");
       assert.match(text, /Slot 99 is not in this study's plan \(3 slots\)/);
       assert.equal(await page.$("video"), null);
+      // Prolific mode without Prolific's id would produce an export nobody can attribute.
+      await page.goto(server.origin + "/s2/index.html?mode=prolific&slot=1");
+      assert.match(await page.textContent("#pdm-fatal"), /without Prolific's PROLIFIC_PID/);
     } finally {
       await ctx.close();
     }
