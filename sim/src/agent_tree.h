@@ -29,7 +29,10 @@ struct NeighborList {
 
   /// Inserts when strictly closer than the range; shrinks the range once the list is full.
   void insert(std::uint32_t index, float dist_sq, float& range_sq) {
-    if (!(dist_sq < range_sq)) return;
+    if (dist_sq < range_sq) insert_in_range(index, dist_sq, range_sq);
+  }
+  /// insert() for a candidate already known to be within the range.
+  void insert_in_range(std::uint32_t index, float dist_sq, float& range_sq) {
     if (size < capacity) ++size;
     std::uint32_t i = size - 1;
     while (i != 0 && dist_sq < data[i - 1].dist_sq) {
@@ -80,24 +83,50 @@ class AgentTree {
            sqr(std::max(0.0F, n.min_y - p.y)) + sqr(std::max(0.0F, p.y - n.max_y));
   }
 
+  // Depth-first, nearer child first; the farther child is kept on a stack with its box distance
+  // and visited only if that is still below the range once the nearer subtree is done - the
+  // same visiting order and pruning as RVO2's recursion. Deep (degenerate) trees fall back to
+  // recursion when the fixed stack is full.
   void query_recursive(std::uint32_t node_index, std::uint32_t self, Vec2 p, float& range_sq,
                        NeighborList& list) const {
-    const Node& node = nodes_[node_index];
-    if (node.end - node.begin <= kMaxLeafSize) {
-      scan_leaf(node, self, p, range_sq, list);
-      return;
-    }
-    const float dist_sq_left = box_dist_sq(nodes_[node.left], p);
-    const float dist_sq_right = box_dist_sq(nodes_[node.right], p);
-    // The range is re-read after the first child, which may have shrunk it.
-    if (dist_sq_left < dist_sq_right) {
-      if (dist_sq_left < range_sq) {
-        query_recursive(node.left, self, p, range_sq, list);
-        if (dist_sq_right < range_sq) query_recursive(node.right, self, p, range_sq, list);
+    constexpr int kStackSize = 48;
+    std::uint32_t stack_node[kStackSize];
+    float stack_dist[kStackSize];
+    int top = 0;
+    for (;;) {
+      const Node* node = &nodes_[node_index];
+      bool descend = true;
+      while (node->end - node->begin > kMaxLeafSize) {
+        const float dist_sq_left = box_dist_sq(nodes_[node->left], p);
+        const float dist_sq_right = box_dist_sq(nodes_[node->right], p);
+        const bool left_first = dist_sq_left < dist_sq_right;
+        const std::uint32_t first = left_first ? node->left : node->right;
+        const std::uint32_t second = left_first ? node->right : node->left;
+        const float first_dist = left_first ? dist_sq_left : dist_sq_right;
+        const float second_dist = left_first ? dist_sq_right : dist_sq_left;
+        if (!(first_dist < range_sq)) {
+          descend = false;
+          break;
+        }
+        if (top == kStackSize) {
+          query_recursive(first, self, p, range_sq, list);
+          if (second_dist < range_sq) query_recursive(second, self, p, range_sq, list);
+          descend = false;
+          break;
+        }
+        stack_node[top] = second;
+        stack_dist[top] = second_dist;
+        ++top;
+        node = &nodes_[first];
       }
-    } else if (dist_sq_right < range_sq) {
-      query_recursive(node.right, self, p, range_sq, list);
-      if (dist_sq_left < range_sq) query_recursive(node.left, self, p, range_sq, list);
+      if (descend) scan_leaf(*node, self, p, range_sq, list);
+      // Resume with the innermost pending farther child that is still in range.
+      for (;;) {
+        if (top == 0) return;
+        --top;
+        if (stack_dist[top] < range_sq) break;
+      }
+      node_index = stack_node[top];
     }
   }
 
@@ -117,7 +146,7 @@ class AgentTree {
     }
     float range = range_sq;
     for (std::uint32_t k = 0; k < count; ++k) {
-      if (dist_sq[k] < range && ids[k] != self) list.insert(ids[k], dist_sq[k], range);
+      if (dist_sq[k] < range && ids[k] != self) list.insert_in_range(ids[k], dist_sq[k], range);
     }
     range_sq = range;
   }

@@ -32,9 +32,10 @@ struct SelfParams {
   float inv_time_step = 0.0F;          ///< 1 / dt [1/s]
 };
 
-/// ORCA half-plane induced by one neighbouring agent (reciprocity 1/2).
+/// ORCA half-plane induced by one neighbouring agent (reciprocity 1/2). `self_first` (self has
+/// the lower index) only breaks the symmetry of the degenerate coincident case.
 inline Line agent_line(const SelfParams& self, Vec2 other_position, Vec2 other_velocity,
-                       float other_radius_m) {
+                       float other_radius_m, bool self_first = true) {
   const Vec2 rel_pos = other_position - self.position;
   const Vec2 rel_vel = self.velocity - other_velocity;
   const float dist_sq = abs_sq(rel_pos);
@@ -72,7 +73,10 @@ inline Line agent_line(const SelfParams& self, Vec2 other_position, Vec2 other_v
     // Already overlapping: resolve within one time step instead of the horizon.
     const Vec2 w = rel_vel - self.inv_time_step * rel_pos;
     const float w_length = abs(w);
-    const Vec2 unit_w = w / w_length;
+    // RVO2 divides by zero here (NaN for ever after) when w vanishes, e.g. two agents at the
+    // same point with the same velocity. We separate them along x instead, the lower index
+    // moving towards +x; every other case keeps RVO2's bits.
+    const Vec2 unit_w = w_length > 0.0F ? w / w_length : Vec2(self_first ? 1.0F : -1.0F, 0.0F);
     line.direction = Vec2(unit_w.y, -unit_w.x);
     u = (combined_radius * self.inv_time_step - w_length) * unit_w;
   }

@@ -151,7 +151,7 @@ struct World::Impl {
     const std::size_t num_obstacle_lines = s.lines.size();
     for (std::uint32_t k = 0; k < list.size; ++k) {
       const std::uint32_t j = list.data[k].index;
-      s.lines.push_back(detail::agent_line(self, positions[j], velocities[j], radii[j]));
+      s.lines.push_back(detail::agent_line(self, positions[j], velocities[j], radii[j], i < j));
     }
     new_velocities[i] = detail::solve_velocity(s.lines, num_obstacle_lines, a.max_speed_mps,
                                                self.pref_velocity, s.proj_lines);

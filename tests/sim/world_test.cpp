@@ -105,6 +105,18 @@ TEST(World, StepIsSynchronous) {
   EXPECT_EQ(a.neighbors({0}), std::vector<AgentId>{AgentId{1}});
 }
 
+TEST(World, CoincidentAgentsSeparateInsteadOfTurningNaN) {
+  World world;
+  const AgentId a = world.add_agent({1.0F, 2.0F}, AgentSettings{});
+  const AgentId b = world.add_agent({1.0F, 2.0F}, AgentSettings{});
+  for (int i = 0; i < 20; ++i)
+    world.step();
+  for (const AgentId id : {a, b}) {
+    EXPECT_TRUE(std::isfinite(world.position(id).x) && std::isfinite(world.position(id).y));
+  }
+  EXPECT_GT(abs(world.position(a) - world.position(b)), 2.9F);  // pushed apart to ~2 radii
+}
+
 TEST(World, MaxNeighborsZeroIgnoresOtherAgents) {
   World world;
   AgentSettings blind;
