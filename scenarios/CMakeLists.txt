@@ -6,6 +6,7 @@ find_package(tomlplusplus REQUIRED)
 get_target_property(PDM_TOMLPP_INCLUDE tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
 
 pdm_add_library(scenarios
-  SOURCES src/parse.cpp src/expand.cpp src/override.cpp src/geometry.cpp
+  SOURCES src/parse.cpp src/expand.cpp src/override.cpp src/geometry.cpp src/run.cpp
+          src/trajectory_io.cpp
   PUBLIC_DEPS pdm::common pdm::sim)
 target_include_directories(pdm_scenarios SYSTEM PRIVATE ${PDM_TOMLPP_INCLUDE})

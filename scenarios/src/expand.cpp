@@ -150,12 +150,16 @@ std::optional<sim::Vec2> group_goal(const GroupSpec& g, std::size_t i, sim::Vec2
       return g.goal;
     case GoalRule::offset:
       return start + g.goal_offset;
+    case GoalRule::grid: {
+      const auto columns = static_cast<std::size_t>(std::max(g.columns, 1));
+      return sim::Vec2{g.goal_origin.x + static_cast<float>(i % columns) * g.goal_spacing_m.x,
+                       g.goal_origin.y + static_cast<float>(i / columns) * g.goal_spacing_m.y};
+    }
     case GoalRule::antipode:
       // RVO2's Circle: goal = -position (exactly), so jitter does not move the goal.
       if (g.center == sim::Vec2{}) return -unjittered;
       return g.center + (g.center - unjittered);
   }
-  (void)i;
   return std::nullopt;
 }
 
@@ -183,6 +187,11 @@ void check_positions(const Scenario& s, const std::vector<std::size_t>& group_of
         fail_group(s, group_of[i],
                    "agent " + std::to_string(member_of[i]) + " has its goal inside obstacle \"" +
                        o.name + "\"");
+      for (const sim::Vec2 w : a.waypoints)
+        if (detail::point_in_polygon(detail::to_point(w), o.vertices))
+          fail_group(s, group_of[i],
+                     "agent " + std::to_string(member_of[i]) +
+                         " has a waypoint inside obstacle \"" + o.name + "\"");
     }
   }
   // Bodies may not start overlapping: sweep agents sorted by x.
@@ -275,11 +284,13 @@ void expand_agents(Scenario& s) {
       g.settings.apply_to(a.settings);
       if (g.kind == GroupKind::list) {
         a.goal = g.agents[i].goal;
+        a.waypoints = g.agents[i].waypoints;
         g.agents[i].settings.apply_to(a.settings);
       } else {
         const sim::Vec2 base =
             g.kind == GroupKind::ring ? ring_position(g, static_cast<int>(i)) : starts[i];
         a.goal = group_goal(g, i, starts[i], base);
+        if (a.goal) a.waypoints = g.waypoints;
         for (const auto& [index, patch] : g.overrides)
           if (static_cast<std::size_t>(index) == i) patch.apply_to(a.settings);
       }

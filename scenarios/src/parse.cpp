@@ -332,18 +332,43 @@ std::vector<Obstacle> read_obstacles(const Reader& root) {
   return obstacles;
 }
 
+std::vector<sim::Vec2> read_waypoints(const Reader& r) {
+  std::vector<sim::Vec2> out;
+  const toml::array* array = r.optional_array("waypoints");
+  if (array == nullptr) return out;
+  if (array->size() > kMaxVertices)
+    r.fail(r.find("waypoints"), "waypoints",
+           "at most " + std::to_string(kMaxVertices) + " waypoints");
+  for (const auto& p : *array)
+    out.push_back(r.vec2_of(p, "waypoints"));
+  return out;
+}
+
 void read_goal(const Reader& r, GroupSpec& g) {
   const bool has_goal = r.has("goal");
   const bool has_offset = r.has("goal_offset");
+  if (g.kind == GroupKind::grid && r.has("goal_origin")) {
+    if (has_goal || has_offset)
+      r.fail(r.find("goal_origin"), "goal_origin", "give one of goal, goal_offset, goal_origin");
+    if (g.role == Role::standing)
+      r.fail(r.find("goal_origin"), "goal_origin", "standing agents have no goal");
+    g.goal_rule = GoalRule::grid;
+    g.goal_origin = r.vec2("goal_origin");
+    g.goal_spacing_m = r.vec2("goal_spacing_m");
+    g.waypoints = read_waypoints(r);
+    return;
+  }
   if (has_goal && has_offset)
     r.fail(r.find("goal_offset"), "goal_offset", "give either goal or goal_offset, not both");
   if (g.role == Role::standing) {
-    if (has_goal || has_offset)
-      r.fail(r.find(has_goal ? "goal" : "goal_offset"), has_goal ? "goal" : "goal_offset",
-             "standing agents have no goal (their preferred velocity is zero)");
+    if (has_goal || has_offset || r.has("waypoints")) {
+      const char* key = has_goal ? "goal" : has_offset ? "goal_offset" : "waypoints";
+      r.fail(r.find(key), key, "standing agents have no goal (their preferred velocity is zero)");
+    }
     g.goal_rule = GoalRule::none;
     return;
   }
+  g.waypoints = read_waypoints(r);
   if (has_offset) {
     g.goal_rule = GoalRule::offset;
     g.goal_offset = r.vec2("goal_offset");
@@ -371,15 +396,17 @@ void read_list_agents(const Reader& r, GroupSpec& g) {
   for (std::size_t i = 0; i < array->size(); ++i) {
     const Reader a =
         r.child(*array->get(i), "agents", r.key_path("agents[" + std::to_string(i) + "]"));
-    a.only_keys({"start", "goal", "settings"});
+    a.only_keys({"start", "goal", "waypoints", "settings"});
     AgentSpec spec;
     spec.start = a.vec2("start");
     if (g.role == Role::standing) {
-      if (a.has("goal"))
-        a.fail(a.find("goal"), "goal",
-               "standing agents have no goal (their preferred velocity is zero)");
+      if (a.has("goal") || a.has("waypoints")) {
+        const char* key = a.has("goal") ? "goal" : "waypoints";
+        a.fail(a.find(key), key, "standing agents have no goal (their preferred velocity is zero)");
+      }
     } else {
       spec.goal = a.vec2("goal");
+      spec.waypoints = read_waypoints(a);
     }
     if (const toml::node* s = a.find("settings"))
       spec.settings = read_settings(a.child(*s, "settings", a.key_path("settings")));
@@ -401,7 +428,7 @@ GroupSpec read_group(const Reader& r) {
       break;
     case GroupKind::ring:
       r.only_keys({"name", "role", "kind", "settings", "overrides", "count", "center",
-                   "ring_radius_m", "phase_deg", "jitter_m", "goal", "goal_offset",
+                   "ring_radius_m", "phase_deg", "jitter_m", "goal", "goal_offset", "waypoints",
                    "highlighted_index"});
       g.count = static_cast<int>(r.integer("count", 1, kMaxGroupAgents));
       g.center = r.vec2("center");
@@ -411,8 +438,8 @@ GroupSpec read_group(const Reader& r) {
       break;
     case GroupKind::grid: {
       r.only_keys({"name", "role", "kind", "settings", "overrides", "origin", "rows", "columns",
-                   "spacing_m", "odd_row_shift_m", "jitter_m", "goal", "goal_offset",
-                   "highlighted_index"});
+                   "spacing_m", "odd_row_shift_m", "jitter_m", "goal", "goal_offset", "waypoints",
+                   "goal_origin", "goal_spacing_m", "highlighted_index"});
       g.origin = r.vec2("origin");
       g.rows = static_cast<int>(r.integer("rows", 1, kMaxGroupAgents));
       g.columns = static_cast<int>(r.integer("columns", 1, kMaxGroupAgents));
@@ -428,7 +455,7 @@ GroupSpec read_group(const Reader& r) {
     }
     case GroupKind::random_in_rect: {
       r.only_keys({"name", "role", "kind", "settings", "overrides", "count", "min", "max",
-                   "min_separation_m", "goal", "goal_offset", "highlighted_index"});
+                   "min_separation_m", "goal", "goal_offset", "waypoints", "highlighted_index"});
       g.count = static_cast<int>(r.integer("count", 1, kMaxGroupAgents));
       g.rect_min = r.vec2("min");
       g.rect_max = r.vec2("max");
@@ -464,7 +491,7 @@ GroupSpec read_group(const Reader& r) {
 
 void read_simulation(const Reader& r, Scenario& s) {
   r.only_keys({"time_step_s", "duration_limit_s", "arrival_grace_s", "goal_tolerance_m",
-               "crowd_seed", "physics", "body_radius_m"});
+               "waypoint_tolerance_m", "crowd_seed", "physics", "body_radius_m"});
   s.time_step_s = static_cast<float>(r.number("time_step_s", {0.0, 10.0, true}));
   s.duration_limit_s = r.number("duration_limit_s", {0.0, 1.0e5, true});
   s.arrival_grace_s = r.optional_number("arrival_grace_s", {0.0, 1000.0}).value_or(1.0);

@@ -50,6 +50,7 @@ enum class GoalRule {
   point,     ///< every agent walks to the same point
   offset,    ///< goal = start + offset
   antipode,  ///< ring only: goal = centre - (start - centre)
+  grid,      ///< grid only: goal of (row, column) = goal_origin + (column, row) * goal_spacing_m
 };
 
 enum class GroupKind { list, ring, grid, random_in_rect };
@@ -58,6 +59,7 @@ enum class GroupKind { list, ring, grid, random_in_rect };
 struct AgentSpec {
   sim::Vec2 start;
   std::optional<sim::Vec2> goal;
+  std::vector<sim::Vec2> waypoints;  ///< visited in order before the goal
   SettingsPatch settings;
 };
 
@@ -84,8 +86,11 @@ struct GroupSpec {
   float min_separation_m = 0.0F;  ///< random_in_rect: centre distance between group members, m
   float jitter_m = 0.0F;          ///< grid/ring: uniform offset in [-j, j] per axis (crowd seed)
   GoalRule goal_rule = GoalRule::none;
-  sim::Vec2 goal;         ///< GoalRule::point
-  sim::Vec2 goal_offset;  ///< GoalRule::offset
+  sim::Vec2 goal;                    ///< GoalRule::point
+  sim::Vec2 goal_offset;             ///< GoalRule::offset
+  sim::Vec2 goal_origin;             ///< GoalRule::grid
+  sim::Vec2 goal_spacing_m;          ///< GoalRule::grid
+  std::vector<sim::Vec2> waypoints;  ///< generators: every member visits these, in order, first
   /// Generators: this member gets role highlighted (the group's role must be crowd).
   std::optional<int> highlighted_index;
   /// Per-agent overrides of a generator group: (index within the group, settings).
@@ -96,6 +101,9 @@ struct GroupSpec {
 struct ScenarioAgent {
   sim::Vec2 start;
   std::optional<sim::Vec2> goal;  ///< none for standing agents
+  /// Intermediate goals visited in order before `goal` (e.g. a doorway): the agent moves on to
+  /// the next one when within Scenario::waypoint_tolerance_m of the current one.
+  std::vector<sim::Vec2> waypoints;
   sim::AgentSettings settings;
   Role role = Role::crowd;
   std::string group;
@@ -131,6 +139,7 @@ struct Scenario {
   double duration_limit_s = 30.0;
   double arrival_grace_s = 1.0;   ///< a run goes on this long after the highlighted agent arrives
   float goal_tolerance_m = 0.3F;  ///< an agent has arrived when this close to its goal
+  float waypoint_tolerance_m = 1.0F;  ///< a waypoint is passed when this close to it
   std::uint64_t crowd_seed = 0;
   PhysicsMode physics = PhysicsMode::none;
   float body_radius_m = 0.25F;  ///< physical/drawn body radius (Box2D), m
