@@ -152,6 +152,29 @@ TEST(World, OneAndTwoThreadsAreBitIdentical) {
   EXPECT_FALSE(serial.neighbors({150}).empty());
 }
 
+TEST(World, ShiftingTheOriginChangesTrajectoriesOnlyByRounding) {
+  // Same scene 1000 m / -500 m away: float32 rounding differs (ulp(1000) = 6e-5 m) and ORCA
+  // amplifies it, but after 40 interacting steps the shifted-back positions stay within 2 cm
+  // (measured: 5.4 mm on this scene).
+  const Vec2 shift(1000.0F, -500.0F);
+  World near_origin = test::grid_world(100, 21, false, 5.0F, 0.5F);
+  World far_away(WorldSettings{0.25F, 1});
+  for (std::uint32_t i = 0; i < near_origin.agent_count(); ++i) {
+    const AgentId id = far_away.add_agent(near_origin.position({i}) + shift, AgentSettings{});
+    far_away.set_goal(id, *near_origin.goal({i}) + shift);
+  }
+  float worst = 0.0F;
+  for (int step = 0; step < 40; ++step) {
+    near_origin.step();
+    far_away.step();
+    for (std::uint32_t i = 0; i < near_origin.agent_count(); ++i) {
+      worst = std::max(worst, abs(far_away.position({i}) - shift - near_origin.position({i})));
+    }
+  }
+  EXPECT_LT(worst, 2e-2F);
+  EXPECT_GT(worst, 0.0F);  // the rounding really differs, so the check has teeth
+}
+
 TEST(World, AgentsNeverEnterObstacles) {
   World world = test::grid_world(300, 3, true);
   for (int step = 0; step < 120; ++step) {
