@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pdm/sim/trajectory.h"
 #include "sim_test_util.h"
 
 namespace pdm::sim {
@@ -115,6 +116,26 @@ TEST(World, CoincidentAgentsSeparateInsteadOfTurningNaN) {
     EXPECT_TRUE(std::isfinite(world.position(id).x) && std::isfinite(world.position(id).y));
   }
   EXPECT_GT(abs(world.position(a) - world.position(b)), 2.9F);  // pushed apart to ~2 radii
+}
+
+TEST(Trajectory, RecordsEveryAgentPerFrame) {
+  World world;
+  const AgentId a = world.add_agent({0.0F, 0.0F}, AgentSettings{});
+  const AgentId b = world.add_agent({0.0F, 10.0F}, AgentSettings{});
+  world.set_pref_velocity(a, {1.0F, 0.0F});
+  world.set_pref_velocity(b, {0.0F, -1.0F});
+  Trajectory trajectory;
+  trajectory.record(world);
+  for (int i = 0; i < 4; ++i) {
+    world.step();
+    trajectory.record(world);
+  }
+  ASSERT_EQ(trajectory.frame_count(), 5U);
+  EXPECT_EQ(trajectory.agent_count, 2U);
+  EXPECT_DOUBLE_EQ(trajectory.times_s.back(), 1.0);
+  EXPECT_EQ(trajectory.position(0, 1), Vec2(0.0F, 10.0F));
+  EXPECT_EQ(trajectory.position(4, 0), world.position(a));
+  EXPECT_EQ(trajectory.velocity(4, 1), world.velocity(b));
 }
 
 TEST(World, MaxNeighborsZeroIgnoresOtherAgents) {
