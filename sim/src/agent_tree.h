@@ -10,6 +10,10 @@
 #include <span>
 #include <vector>
 
+#ifdef __SSE__
+#include <xmmintrin.h>
+#endif
+
 #include "geometry.h"
 #include "pdm/sim/vector2.h"
 
@@ -21,7 +25,7 @@ struct AgentNeighbor {
   std::uint32_t index = 0;
 };
 
-/// RVO2's insertAgentNeighbor over a caller-owned buffer of `capacity` slots.
+/// RVO2's insertAgentNeighbor over a caller-owned buffer of `capacity` (> 0) slots.
 struct NeighborList {
   AgentNeighbor* data = nullptr;
   std::uint32_t size = 0;
@@ -77,10 +81,19 @@ class AgentTree {
 
   void build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node);
 
+  // std::max(0.0F, v) without a branch (a maxss): the same value for every v, including -0.
+  static float positive_part(float v) {
+#ifdef __SSE__
+    return _mm_cvtss_f32(_mm_max_ss(_mm_set_ss(v), _mm_setzero_ps()));
+#else
+    return v > 0.0F ? v : 0.0F;
+#endif
+  }
+
   // Squared distance from p to the node's box, summed in RVO2's order.
   static float box_dist_sq(const Node& n, Vec2 p) {
-    return sqr(std::max(0.0F, n.min_x - p.x)) + sqr(std::max(0.0F, p.x - n.max_x)) +
-           sqr(std::max(0.0F, n.min_y - p.y)) + sqr(std::max(0.0F, p.y - n.max_y));
+    return sqr(positive_part(n.min_x - p.x)) + sqr(positive_part(p.x - n.max_x)) +
+           sqr(positive_part(n.min_y - p.y)) + sqr(positive_part(p.y - n.max_y));
   }
 
   // Depth-first, nearer child first; the farther child is kept on a stack with its box distance
