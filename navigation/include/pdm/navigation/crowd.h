@@ -1,0 +1,128 @@
+#pragma once
+// Robots in a crowd (paper, "Socially-Aware Robot Navigation"): robots are ORCA agents among a
+// scenario's pedestrians. Every `update_every_s` the robots re-estimate the pedestrians'
+// dominance from their noisy observed tracks with the identification runtime, form
+// d_des = mean (1 - d_i) and take the complementary parameters P_des (complementary.h).
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "pdm/navigation/complementary.h"
+
+namespace pdm::navigation {
+
+/// Observed tracks of the pedestrians up to now: per pedestrian index, positions at `times_s`.
+struct ObservedWindow {
+  std::vector<double> times_s;
+  std::vector<std::vector<std::array<double, 2>>> positions;  ///< [pedestrian][observation]
+};
+/// Estimates every pedestrian's dominance in [0, 1] from the window (one value per pedestrian).
+using DominanceEstimator =
+    std::function<std::vector<double>(const ObservedWindow&, std::uint64_t seed)>;
+
+struct CrowdSettings {
+  int robots = 1;   ///< robots: the highlighted agent, then the group "robots"
+  int seeds = 100;  ///< runs, seeds first_seed .. first_seed + seeds - 1
+  std::uint64_t first_seed = 1;
+  double update_every_s = 2.0;   ///< how often the robots re-estimate and re-plan
+  double observe_every_s = 0.2;  ///< tracking interval of the observed tracks
+  double window_s = 12.0;        ///< observation window given to the estimator
+  double noise_m = 0.05;         ///< sigma of the Gaussian tracking noise
+  /// d_des smoothing over updates: d <- d + a (d_new - d). a = 1 uses the newest estimate only;
+  /// 0 means a = 1/k at the k-th update (the running mean, right when the crowd is fixed).
+  double smoothing = 0.5;
+  double settle_s = 4.0;             ///< complementarity gaps are averaged after this time
+  double body_radius_m = 0.0;        ///< 0: the scenario's body radius
+  double robot_max_speed_mps = 1.5;  ///< the robots' hard speed limit
+  RobotProfile robot = default_robot_profile();
+  DominanceCoefficients model;
+  DesiredDominanceWeighting weighting;
+  int threads = 1;  ///< runs in parallel; results do not depend on it
+  /// Pedestrian parameters are drawn per seed, uniformly in this box (physical units).
+  MotionParameters pedestrian_min{5.0, 3.0, 1.0, 0.3, 1.2};
+  MotionParameters pedestrian_max{20.0, 30.0, 24.0, 0.9, 1.8};
+
+  /// The robot the paper leaves open: nominal (15 m, 10, 12 s, 0.5 m, 1.3 m/s), speed at most
+  /// 1.5 m/s, radius at least 0.4 m (its footprint); speed and radius changes cost most.
+  static RobotProfile default_robot_profile();
+};
+
+/// Hall's proxemic zones used for intrusions (centre-to-centre distances).
+inline constexpr double kIntimateZoneM = 0.45;
+inline constexpr double kPersonalZoneM = 1.2;
+
+struct RobotRunMetrics {
+  bool reached_goal = false;
+  bool collision = false;          ///< body overlap: centre distance < 2 * body radius
+  double time_to_goal_s = 0.0;     ///< when reached
+  double path_length_ratio = 0.0;  ///< path length / displacement from start to the end point
+  double min_distance_m = 0.0;     ///< centre to centre, to any pedestrian
+  double intimate_time_s = 0.0;    ///< time with a pedestrian closer than 0.45 m
+  double personal_time_s = 0.0;    ///< time with a pedestrian closer than 1.2 m
+  double gap_estimated = 0.0;      ///< mean |d_robot - d_des(estimated)| after settling
+  double gap_true = 0.0;           ///< mean |d_robot - d_des(true dominance)| after settling
+  double gap_before_update = 0.0;  ///< mean |d_robot - new d_des| just before each re-plan
+  int unreachable_updates = 0;     ///< updates where d_des was out of the robot's reach
+};
+
+/// One complementarity sample (per update).
+struct ComplementaritySample {
+  double time_s = 0.0;
+  int robot = 0;
+  double d_robot = 0.0;
+  double d_des_estimated = 0.0;
+  double d_des_true = 0.0;
+};
+
+struct CrowdRun {
+  std::uint64_t seed = 0;
+  std::vector<RobotRunMetrics> robots;
+  std::vector<ComplementaritySample> samples;
+  // For the figure: per frame (every observe interval) positions of every agent.
+  std::vector<double> frame_times_s;
+  std::vector<std::vector<std::array<double, 2>>> frames;  ///< [frame][agent]
+  std::vector<double> agent_dominance;  ///< pedestrians: true; robots: their last d
+  std::vector<bool> is_robot;
+};
+
+struct CrowdSummary {
+  std::string scenario;
+  int runs = 0;
+  int robots_per_run = 0;
+  double success_rate = 0.0;
+  double collision_rate = 0.0;         ///< robot-runs with a body overlap
+  double time_to_goal_median_s = 0.0;  ///< over successful robot-runs
+  double path_length_ratio_median = 0.0;
+  double min_distance_min_m = 0.0;  ///< smallest over all runs
+  double min_distance_median_m = 0.0;
+  double intimate_time_mean_s = 0.0;
+  double personal_time_mean_s = 0.0;
+  double gap_estimated_mean = 0.0;
+  double gap_true_mean = 0.0;
+  double gap_before_update_mean = 0.0;
+  double gap_true_max = 0.0;  ///< worst robot-run mean
+  int unreachable_updates = 0;
+  std::vector<CrowdRun> runs_detail;  ///< every run (frames kept for the first only)
+};
+
+/// The estimator the robots use by default: the identification runtime (identify/) on the
+/// noisy window, with the paper's model; deterministic for a seed.
+DominanceEstimator identify_estimator(int ensemble_size = 32);
+
+/// Runs `settings.seeds` seeded runs of the scenario. Throws pdm::InputError on a bad scenario
+/// or settings (file, field and what was expected).
+CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSettings& settings,
+                       const DominanceEstimator& estimator);
+
+/// Per robot-run CSV (one row per seed and robot) and complementarity-over-time CSV.
+std::string crowd_runs_csv(const CrowdSummary& summary);
+std::string crowd_complementarity_csv(const CrowdSummary& summary);
+/// Top-down SVG of one run: pedestrians' paths coloured by dominance (blue = submissive,
+/// red = dominant), the robots' by their own dominance, drawn thicker.
+std::string crowd_figure_svg(const CrowdRun& run, const std::string& title);
+
+}  // namespace pdm::navigation

@@ -1,0 +1,110 @@
+#include "pdm/navigation/crowd.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "pdm/common/error.h"
+#include "testing.h"
+
+namespace pdm::navigation {
+namespace {
+
+std::filesystem::path demo(const std::string& name) {
+  return pdm::testing::source_dir() / "scenarios/navigation" / (name + ".toml");
+}
+
+// A perception stub: every agent is seen with the same dominance.
+DominanceEstimator constant(double d) {
+  return [d](const ObservedWindow& w, std::uint64_t) {
+    return std::vector<double>(w.positions.size(), d);
+  };
+}
+
+TEST(Crowd, RobotTakesTheComplementOfWhatItPerceives) {
+  CrowdSettings s;
+  s.seeds = 3;
+  for (double perceived : {0.1, 0.5, 0.9}) {
+    const auto summary = run_crowd(demo("robot_crossing"), s, constant(perceived));
+    for (const auto& run : summary.runs_detail) {
+      ASSERT_FALSE(run.samples.empty());
+      const auto& last = run.samples.back();
+      EXPECT_NEAR(last.d_des_estimated, 1.0 - perceived, 1e-12);
+      EXPECT_NEAR(last.d_robot, 1.0 - perceived, 1e-9);
+      EXPECT_LT(run.robots[0].gap_estimated, 1e-9);
+    }
+  }
+}
+
+TEST(Crowd, DominantRobotIsFasterThanSubmissiveOne) {
+  CrowdSettings s;
+  s.seeds = 10;
+  // Perceiving submissive pedestrians makes the robot dominant (short horizon, top speed) ...
+  const auto bold = run_crowd(demo("robot_crossing"), s, constant(0.0));
+  // ... perceiving dominant ones makes it submissive (long horizon, slow).
+  const auto meek = run_crowd(demo("robot_crossing"), s, constant(1.0));
+  EXPECT_EQ(bold.success_rate, 1.0);
+  EXPECT_EQ(meek.success_rate, 1.0);
+  EXPECT_LT(bold.time_to_goal_median_s, meek.time_to_goal_median_s);
+}
+
+TEST(Crowd, DeterministicForSeedAndThreadCount) {
+  CrowdSettings s;
+  s.seeds = 4;
+  s.noise_m = 0.1;
+  // An estimator that depends on the noisy window, so noise draws matter.
+  const DominanceEstimator from_window = [](const ObservedWindow& w, std::uint64_t seed) {
+    std::vector<double> d(w.positions.size());
+    for (std::size_t i = 0; i < d.size(); ++i)
+      d[i] = std::fmod(std::abs(w.positions[i].back()[0] * 7.3) + double(seed % 97) / 97.0, 1.0);
+    return d;
+  };
+  const auto a = run_crowd(demo("robot_crossing"), s, from_window);
+  s.threads = 2;
+  const auto b = run_crowd(demo("robot_crossing"), s, from_window);
+  EXPECT_EQ(crowd_runs_csv(a), crowd_runs_csv(b));
+  EXPECT_EQ(crowd_complementarity_csv(a), crowd_complementarity_csv(b));
+  s.first_seed = 99;
+  const auto c = run_crowd(demo("robot_crossing"), s, from_window);
+  EXPECT_NE(crowd_complementarity_csv(a), crowd_complementarity_csv(c));
+}
+
+TEST(Crowd, TwoRobotsAndFigure) {
+  CrowdSettings s;
+  s.seeds = 2;
+  s.robots = 2;
+  const auto summary = run_crowd(demo("robot_crossing"), s, constant(0.3));
+  ASSERT_EQ(summary.runs_detail.front().robots.size(), 2U);
+  EXPECT_EQ(summary.collision_rate, 0.0);
+  const std::string svg = crowd_figure_svg(summary.runs_detail.front(), "robot_crossing");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0U);
+  EXPECT_NE(svg.find("robot"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+}
+
+TEST(Crowd, BadInputsGiveClearMessages) {
+  CrowdSettings s;
+  s.seeds = 1;
+  s.robots = 3;
+  try {
+    run_crowd(demo("robot_crossing"), s, constant(0.5));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("asked for 3 robots but the scenario has 2"),
+              std::string::npos)
+        << e.what();
+  }
+  s.robots = 1;
+  s.update_every_s = 0.0;
+  EXPECT_THROW(run_crowd(demo("robot_crossing"), s, constant(0.5)), InputError);
+  s.update_every_s = 2.0;
+  EXPECT_THROW(run_crowd(pdm::testing::temp_dir() / "missing.toml", s, constant(0.5)), InputError);
+  const auto bad = pdm::testing::temp_dir() / "bad.toml";
+  std::ofstream(bad) << "format = \"pdmkit-scenario\"\nformat_version = 1\nname = 3\n";
+  EXPECT_THROW(run_crowd(bad, s, constant(0.5)), InputError);
+}
+
+}  // namespace
+}  // namespace pdm::navigation
