@@ -65,6 +65,7 @@ void register_study_site(CLI::App& app) {
       ->required();
   cmd->add_option("--mode-default", args->mode_default,
                   "mode when the URL names none: mturk, prolific or local")
+      ->check(CLI::IsMember({"mturk", "prolific", "local"}))
       ->capture_default_str();
   cmd->add_option("--prolific-code", args->prolific_code,
                   "Prolific completion code (redirect to app.prolific.com ...?cc=CODE)");

@@ -116,6 +116,7 @@ describe("study site in headless Chromium", { skip: missing ? "skipped: " + miss
       const ctx = await new_context(browser);
       try {
         const page = await ctx.newPage();
+        const errors = watch_errors(page);
         const n_before = server.captured.mturk.length;
         const q = new URLSearchParams({ assignmentId: "ASSIGN2", hitId: "HIT2", workerId: "WORKER2",
           turkSubmitTo: server.origin });
@@ -130,6 +131,7 @@ describe("study site in headless Chromium", { skip: missing ? "skipped: " + miss
         check_flat_answers(f, slot, answers);
         assert.equal(f.slot, "2");
         assert.equal(f.age, "41");
+        assert.deepEqual(errors, []);
       } finally {
         await ctx.close();
       }
@@ -143,7 +145,7 @@ describe("study site in headless Chromium", { skip: missing ? "skipped: " + miss
     const ctx = await new_context(browser);
     try {
       const page = await ctx.newPage();
-      const errors = watch_errors(page);
+      const errors = watch_errors(page, ["https://app.prolific.com/submissions/complete"]);
       let redirect = null;
       await page.route("https://app.prolific.com/**", (route) => {
         redirect = { url: route.request().url(), at: Date.now() };
@@ -213,9 +215,16 @@ describe("study site in headless Chromium", { skip: missing ? "skipped: " + miss
   });
 });
 
-function watch_errors(page) {
+// Page errors, plus any request that leaves the loopback server (the site must need no CDN);
+// `allowed` names outside addresses the test intercepts itself.
+function watch_errors(page, allowed = []) {
   const errors = [];
   page.on("pageerror", (e) => errors.push(e.message));
+  page.on("request", (r) => {
+    const url = r.url();
+    const local = url.startsWith("http://127.0.0.1:") || url.startsWith("blob:") || url.startsWith("data:");
+    if (!local && !allowed.some((a) => url.startsWith(a))) errors.push("outside request: " + url);
+  });
   return errors;
 }
 
