@@ -1,0 +1,126 @@
+#pragma once
+// Online Bayesian estimation of the five motion parameters of every observed pedestrian, and
+// their dominance under a PDM model (docs/identify.md explains the method and its settings).
+//
+// Method (per pedestrian; docs/identify.md): a split filter.
+//  * Kinematics and preferred speed: an ensemble adjustment Kalman filter (serial EAKF, no
+//    perturbed observations) over [position, velocity, preferred direction, preferred speed].
+//    Its motion model is one single-agent ORCA step per annotation interval with the other
+//    pedestrians' filtered states as neighbours and the current interaction-parameter estimate.
+//  * Interaction parameters (neighbour distance, max neighbours, planning horizon, radius): a
+//    regularised particle filter. Each particle predicts the next position from the EAKF's mean
+//    state with its own parameters; weights come from the observed position and are forgotten
+//    with time constant window_s (a sliding window of evidence); resampling with kernel jitter.
+//    Evidence only counts at steps where some particle's ORCA solution deviates from its
+//    preferred velocity; neighbour distance and max neighbours are "informative" only when the
+//    particles' neighbour sets differ or get truncated.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pdm/common/motion_parameters.h"
+#include "pdm/identify/tracks.h"
+#include "pdm/regression/model.h"
+
+namespace pdm {
+class Progress;
+}
+
+namespace pdm::identify {
+
+/// Where the filter looks for each parameter (DESIGN.md §2 order). Wider than the study box so that
+/// real pedestrians (slower than the study's 1.2 m/s minimum, say) are representable; dominance is
+/// computed from values clamped to the study box, and estimates outside it are flagged.
+struct ParameterSupport {
+  MotionParameters min{2.0, 1.0, 0.5, 0.15, 0.3};
+  MotionParameters max{32.0, 40.0, 26.0, 2.2, 2.6};
+};
+
+struct EstimatorSettings {
+  int kinematic_members = 12;         ///< EAKF members per pedestrian
+  int parameter_particles = 20;       ///< interaction-parameter particles per pedestrian
+  double measurement_noise_m = 0.1;   ///< sigma of the observed positions
+  double velocity_noise_mps = 0.12;   ///< process noise on velocity per annotation step
+  double position_noise_m = 0.02;     ///< process noise on position per annotation step
+  double direction_noise_rad = 0.08;  ///< random walk of the preferred direction per step
+  double window_s = 20.0;             ///< evidence memory (forgetting time constant)
+  double model_error_m = 0.2;         ///< ORCA-vs-walker prediction error per step (likelihood)
+  double interaction_threshold_mps = 0.1;  ///< ORCA deviation that counts as "interacting"
+  double jitter = 0.25;           ///< kernel width after resampling (fraction of the spread)
+  float max_speed_mps = 2.5F;     ///< ORCA speed cap (a scenario setting, not estimated)
+  double model_step_s = 0.4;      ///< longest ORCA step; longer intervals are sub-stepped
+  double identified_ratio = 0.7;  ///< posterior/prior sd below this (with evidence) = identified
+  int min_informative_steps = 3;  ///< steps with evidence needed before "identified"
+  std::uint64_t seed = 1;         ///< per pedestrian stream = hash(seed, id)
+  int threads = 1;                ///< results do not depend on it
+  ParameterSupport support;
+};
+
+/// What the data said about one parameter.
+enum class Identifiability {
+  none,       ///< no step where the parameter could act (posterior = prior)
+  weak,       ///< some evidence, but the spread stayed close to the prior's
+  identified  ///< spread clearly below the prior's
+};
+std::string_view identifiability_name(Identifiability value);
+
+struct ParameterEstimate {
+  double mean = 0;      ///< posterior mean (parameter units)
+  double sd = 0;        ///< posterior standard deviation
+  double prior_sd = 0;  ///< the prior's standard deviation, for comparison
+  int informative_steps = 0;
+  Identifiability identifiability = Identifiability::none;
+  bool outside_study_box = false;  ///< mean outside the study's [min, max]
+};
+
+struct PedestrianEstimate {
+  std::int64_t id = 0;
+  std::size_t frames_seen = 0;
+  double first_time_s = 0;
+  double last_time_s = 0;
+  std::array<ParameterEstimate, kMotionParameterCount> parameters;
+  double dominance = 0;  ///< posterior mean of clamp01(model(clamp_to_study_box(P)))
+  double dominance_sd = 0;
+  double dominance_low = 0;   ///< 5 % posterior quantile
+  double dominance_high = 0;  ///< 95 % posterior quantile
+  double mean_speed_mps = 0;  ///< observed, from consecutive positions
+};
+
+/// Dominance of one pedestrian at one annotated frame (after that frame's update).
+struct FrameDominance {
+  std::size_t frame_index = 0;
+  std::int64_t id = 0;
+  double x_m = 0;
+  double y_m = 0;
+  double dominance = 0;
+  double dominance_sd = 0;
+};
+
+/// Wall-clock costs, in the paper's timing-table layout (not written to compared outputs).
+struct IdentifyTiming {
+  std::size_t pedestrians = 0;
+  std::size_t frames = 0;
+  double motion_model_s_per_frame = 0;  ///< estimation (ORCA predict + update), mean per frame
+  double dominance_s_per_frame = 0;     ///< dominance for all active pedestrians, mean per frame
+  std::uint64_t orca_evaluations = 0;
+  int threads = 1;
+};
+
+struct IdentifyResult {
+  std::vector<PedestrianEstimate> pedestrians;  ///< sorted by id
+  std::vector<FrameDominance> frames;           ///< sorted by frame, then id
+  IdentifyTiming timing;
+};
+
+/// Runs the estimator over all tracks. Deterministic for given inputs and settings.seed,
+/// independent of settings.threads. Throws InputError for invalid settings.
+IdentifyResult identify_tracks(const TrackSet& tracks, const regression::Model& model,
+                               const EstimatorSettings& settings, Progress* progress = nullptr);
+
+/// Dominance of parameter values under `model`: values clamped to the study box, d clamped to
+/// [0, 1] (the quantity the estimator reports for each ensemble member).
+double dominance_of(const regression::Model& model, const MotionParameters& parameters);
+
+}  // namespace pdm::identify

@@ -1,0 +1,121 @@
+#include "pdm/identify/estimator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "pdm/common/error.h"
+#include "pdm/identify/run.h"
+#include "pdm/identify/synthetic.h"
+#include "testing.h"
+
+namespace pdm::identify {
+namespace {
+
+TEST(Estimator, LoneWalkerGivesSpeedAndFlagsInteractionParametersUnidentifiable) {
+  SyntheticCrowdSettings s;
+  s.agents = 1;
+  s.noise_m = 0.05;
+  s.duration_s = 20;
+  const auto crowd = simulate_synthetic_crowd(s);
+  EstimatorSettings settings;
+  settings.measurement_noise_m = 0.05;
+  const auto result = identify_tracks(crowd.tracks, regression::paper_model(), settings);
+  ASSERT_EQ(result.pedestrians.size(), 1u);
+  const auto& e = result.pedestrians[0];
+  EXPECT_NEAR(e.parameters[4].mean, crowd.truth[0][4], 0.1);
+  EXPECT_EQ(e.parameters[4].identifiability, Identifiability::identified);
+  // Nobody within range: nothing is learnt about the interaction parameters.
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(e.parameters[k].identifiability, Identifiability::none) << k;
+    EXPECT_EQ(e.parameters[k].informative_steps, 0) << k;
+    EXPECT_GT(e.parameters[k].sd, 0.7 * e.parameters[k].prior_sd) << k;
+  }
+  // The dominance interval then reflects the horizon prior: wide.
+  EXPECT_GT(e.dominance_high - e.dominance_low, 0.3);
+}
+
+TEST(Estimator, DeterministicAndIndependentOfThreadCount) {
+  SyntheticCrowdSettings s;
+  s.agents = 24;
+  s.duration_s = 12;
+  const auto crowd = simulate_synthetic_crowd(s);
+  EstimatorSettings one;
+  one.seed = 7;
+  EstimatorSettings two = one;
+  two.threads = 2;
+  const auto model = regression::paper_model();
+  const auto a = identify_tracks(crowd.tracks, model, one);
+  const auto b = identify_tracks(crowd.tracks, model, two);
+  const auto c = identify_tracks(crowd.tracks, model, one);
+  EXPECT_EQ(pedestrians_csv(a, ""), pedestrians_csv(b, ""));
+  EXPECT_EQ(frames_csv(a, crowd.tracks, ""), frames_csv(b, crowd.tracks, ""));
+  EXPECT_EQ(pedestrians_csv(a, ""), pedestrians_csv(c, ""));
+  EstimatorSettings other = one;
+  other.seed = 8;
+  EXPECT_NE(pedestrians_csv(a, ""),
+            pedestrians_csv(identify_tracks(crowd.tracks, model, other), ""));
+}
+
+TEST(Estimator, DominanceUsesStudyBoxClampedValues) {
+  const auto model = regression::paper_model();
+  MotionParameters slow_wide = {15, 10, 24, 0.8, 0.5};  // pref speed below the study's 1.2
+  MotionParameters at_min = {15, 10, 24, 0.8, 1.2};
+  EXPECT_DOUBLE_EQ(dominance_of(model, slow_wide), dominance_of(model, at_min));
+  MotionParameters dominant = {3, 1, 1, 2.0, 2.2};
+  EXPECT_DOUBLE_EQ(dominance_of(model, dominant), 1.0);  // raw 1.16, clamped to [0, 1]
+}
+
+TEST(Estimator, RejectsInvalidSettings) {
+  const auto crowd = simulate_synthetic_crowd({});
+  EstimatorSettings bad;
+  bad.parameter_particles = 2;
+  EXPECT_THROW(identify_tracks(crowd.tracks, regression::paper_model(), bad), InputError);
+  bad = {};
+  bad.measurement_noise_m = 0;
+  EXPECT_THROW(identify_tracks(crowd.tracks, regression::paper_model(), bad), InputError);
+}
+
+// Deliverable 6: the shared ETH sequence end to end. "Walking" = observed speed between
+// consecutive annotations above 0.5 m/s.
+TEST(Estimator, SharedEthSequenceEndToEnd) {
+  PDM_REQUIRE_SHARED();
+  IdentifyRunOptions options;
+  options.input = *testing::shared_dir() / "data/trajectories/eth/obsmat.txt";
+  options.out_dir = testing::temp_dir();
+  options.progress = false;
+  options.estimator.threads = 2;
+  const auto report = run_identify(options);
+  EXPECT_EQ(report.tracks, 360u);
+  const TrackSet tracks = read_tracks(options.input, {});
+  std::vector<double> walking;
+  for (const auto& t : tracks.tracks)
+    for (std::size_t k = 1; k < t.points.size(); ++k) {
+      const double dt =
+          tracks.times_s[t.points[k].frame_index] - tracks.times_s[t.points[k - 1].frame_index];
+      const double v =
+          std::hypot(t.points[k].x_m - t.points[k - 1].x_m, t.points[k].y_m - t.points[k - 1].y_m) /
+          dt;
+      if (v > 0.5) walking.push_back(v);
+    }
+  std::vector<double> pref;
+  for (const auto& e : report.result.pedestrians)
+    if (e.frames_seen >= 3) pref.push_back(e.parameters[4].mean);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const double walking_median = median(walking), pref_median = median(pref);
+  std::printf(
+      "ETH: median walking speed %.3f m/s (%zu steps > 0.5 m/s), median estimated "
+      "preferred speed %.3f m/s (%zu pedestrians with >= 3 annotations)\n",
+      walking_median, walking.size(), pref_median, pref.size());
+  EXPECT_NEAR(pref_median, walking_median, 0.2);
+  for (const char* name : {"pedestrians.csv", "frames.csv", "tracks.png", "timing.csv"})
+    EXPECT_TRUE(std::filesystem::exists(options.out_dir / name)) << name;
+}
+
+}  // namespace
+}  // namespace pdm::identify
