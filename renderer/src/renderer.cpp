@@ -232,6 +232,15 @@ GLuint compile(GLenum type, const char* source) {
 
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// Mesa 22.3's OSMesa keeps the framebuffers made by OSMesaMakeCurrent (and a few screen objects)
+// until process exit, after OSMesaDestroyContext: LeakSanitizer would fail every renderer
+// process in the sanitizer build. Only leaks whose stack passes through libOSMesa are ignored.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n";
+}
+#endif
+
 std::array<std::uint8_t, 4> Image::pixel(int x, int y_from_top) const {
   const std::size_t row = static_cast<std::size_t>(height - 1 - y_from_top);
   const std::size_t i = (row * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4;
