@@ -4,6 +4,8 @@ find_package(CLI11 REQUIRED)
 add_executable(pdm
   main.cpp
   # verbs (one file each; keep this list sorted)
+  stimuli.cpp
+  study.cpp
   study_site.cpp
   vehicle.cpp
 )

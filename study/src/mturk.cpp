@@ -1,0 +1,451 @@
+#include "pdm/study/mturk.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "pdm/common/csv.h"
+#include "pdm/common/error.h"
+#include "pdm/common/files.h"
+#include "pdm/common/text.h"
+#include "text_encoding.h"
+
+namespace pdm::study {
+namespace {
+
+constexpr std::array<std::string_view, 7> kDays{"Sun", "Mon", "Tue", "Wed", "Thu", "Fri", "Sat"};
+constexpr std::array<std::string_view, 12> kMonths{"Jan", "Feb", "Mar", "Apr", "May", "Jun",
+                                                   "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"};
+
+constexpr std::array<std::string_view, 27> kFixedColumns{"HITId",
+                                                         "HITTypeId",
+                                                         "Title",
+                                                         "Description",
+                                                         "Keywords",
+                                                         "Reward",
+                                                         "CreationTime",
+                                                         "MaxAssignments",
+                                                         "RequesterAnnotation",
+                                                         "AssignmentDurationInSeconds",
+                                                         "AutoApprovalDelayInSeconds",
+                                                         "Expiration",
+                                                         "NumberOfSimilarHITs",
+                                                         "LifetimeInSeconds",
+                                                         "AssignmentId",
+                                                         "WorkerId",
+                                                         "AssignmentStatus",
+                                                         "AcceptTime",
+                                                         "SubmitTime",
+                                                         "AutoApprovalTime",
+                                                         "ApprovalTime",
+                                                         "RejectionTime",
+                                                         "RequesterFeedback",
+                                                         "WorkTimeInSeconds",
+                                                         "LifetimeApprovalRate",
+                                                         "Last30DaysApprovalRate",
+                                                         "Last7DaysApprovalRate"};
+
+std::int64_t days_from_civil(int y, unsigned m, unsigned d) {
+  using namespace std::chrono;
+  return sys_days{year{y} / month{m} / day{d}}.time_since_epoch().count();
+}
+
+// US Pacific daylight time since 2007: from 2:00 PST on the second Sunday of March (10:00 UTC)
+// to 2:00 PDT on the first Sunday of November (09:00 UTC).
+bool pacific_dst(std::int64_t utc_s) {
+  using namespace std::chrono;
+  const auto local_days = floor<days>(sys_seconds{seconds{utc_s - 8 * 3600}});
+  const int y = static_cast<int>(year_month_day{local_days}.year());
+  const std::int64_t start =
+      sys_days{year{y} / March / Sunday[2]}.time_since_epoch().count() * 86400 + 10 * 3600;
+  const std::int64_t end =
+      sys_days{year{y} / November / Sunday[1]}.time_since_epoch().count() * 86400 + 9 * 3600;
+  return utc_s >= start && utc_s < end;
+}
+
+std::string two(long v) {
+  return (v < 10 ? "0" : "") + std::to_string(v);
+}
+
+// Cell access by column name for one row, in "columns" or "taskAnswers JSON" mode.
+class RowFields {
+ public:
+  RowFields(const std::map<std::string, size_t, std::less<>>& columns, const CsvRecord& record,
+            std::string_view source, long row)
+      : columns_(columns), record_(record), source_(source), row_(row) {}
+
+  bool has_column(std::string_view name) const { return columns_.count(name) > 0; }
+  /// Trimmed cell; "{}" (MTurk's empty free-text answer) reads as empty.
+  std::string cell(std::string_view name) const {
+    auto it = columns_.find(name);
+    if (it == columns_.end() || it->second >= record_.fields.size()) return "";
+    auto v = trim(record_.fields[it->second]);
+    return v == "{}" ? std::string() : std::string(v);
+  }
+  /// Answer field `name` (without "Answer."), from its column or from Answer.taskAnswers.
+  std::string answer(const std::string& name) const {
+    if (!json_) return cell("Answer." + name);
+    auto it = json_->find(name);
+    if (it == json_->end() || it->is_null()) return "";
+    if (it->is_string()) {
+      auto v = trim(it->get<std::string>());
+      return v == "{}" ? std::string() : std::string(v);
+    }
+    if (it->is_boolean()) return it->get<bool>() ? "1" : "0";
+    if (it->is_number()) return it->dump();
+    fail(field_name(name), "expected a string or number in the JSON answer");
+  }
+  std::string field_name(const std::string& name) const {
+    return json_ ? "Answer.taskAnswers[" + name + "]" : "Answer." + name;
+  }
+  void load_task_answers() {
+    const std::string text = cell("Answer.taskAnswers");
+    auto j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_array() && j.size() == 1) j = j[0];
+    if (j.is_discarded() || !j.is_object())
+      fail("Answer.taskAnswers", "expected a JSON object (or an array holding one)");
+    json_ = std::move(j);
+  }
+  [[noreturn]] void fail(const std::string& field, const std::string& message) const {
+    throw InputError(std::string(source_), record_.line, field,
+                     message + " (row " + std::to_string(row_) + ")");
+  }
+
+ private:
+  const std::map<std::string, size_t, std::less<>>& columns_;
+  const CsvRecord& record_;
+  std::string_view source_;
+  long row_;
+  std::optional<nlohmann::json> json_;
+};
+
+std::optional<int> parse_rating(const RowFields& f, const std::string& name, int lo, int hi) {
+  const std::string v = f.answer(name);
+  if (v.empty()) return std::nullopt;
+  const auto n = parse_int(v);
+  if (!n || *n < lo || *n > hi)
+    f.fail(f.field_name(name), "expected an integer " + std::to_string(lo) + ".." +
+                                   (hi == 1000000 ? std::string("") : std::to_string(hi)) +
+                                   ", got \"" + v + "\"");
+  return static_cast<int>(*n);
+}
+
+std::optional<std::int64_t> parse_time_cell(const RowFields& f, std::string_view column) {
+  const std::string v = f.cell(column);
+  if (v.empty()) return std::nullopt;
+  auto t = parse_mturk_time(v);
+  if (!t)
+    f.fail(std::string(column),
+           "expected a date like \"Mon Mar 02 22:08:57 PST 2020\", got \"" + v + "\"");
+  return t;
+}
+
+// Positions k with an Answer.r<k>_video column (or key), ascending.
+template <typename Keys>
+std::vector<int> rating_positions(const Keys& keys, std::string_view prefix) {
+  std::vector<int> out;
+  for (const auto& key : keys) {
+    std::string_view k(key);
+    if (!k.starts_with(prefix) || !k.ends_with("_video")) continue;
+    k.remove_prefix(prefix.size());
+    k.remove_suffix(6);
+    if (auto n = parse_int(k);
+        n && *n >= 1 && *n <= 1000 && k.find_first_not_of("0123456789") == k.npos)
+      out.push_back(static_cast<int>(*n));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+SlotResponse read_row(const RowFields& f, const std::vector<int>& positions) {
+  SlotResponse r;
+  r.source = "mturk";
+  r.assignment_id = f.cell("AssignmentId");
+  if (r.assignment_id.empty()) f.fail("AssignmentId", "empty");
+  r.participant = f.cell("WorkerId");
+  if (r.participant.empty()) f.fail("WorkerId", "empty");
+  r.hit_id = f.cell("HITId");
+  r.status = f.cell("AssignmentStatus");
+  if (r.status != "Submitted" && r.status != "Approved" && r.status != "Rejected")
+    f.fail("AssignmentStatus",
+           "expected Submitted, Approved or Rejected, got \"" + r.status + "\"");
+  r.requester_feedback = f.cell("RequesterFeedback");
+  r.accept_time_utc_s = parse_time_cell(f, "AcceptTime");
+  r.submit_time_utc_s = parse_time_cell(f, "SubmitTime");
+  if (const std::string w = f.cell("WorkTimeInSeconds"); !w.empty()) {
+    const auto n = parse_int(w);
+    if (!n || *n < 0)
+      f.fail("WorkTimeInSeconds", "expected a non-negative integer, got \"" + w + "\"");
+    r.work_time_s = static_cast<long>(*n);
+  }
+  std::string slot = f.answer("slot");
+  std::string slot_field = f.field_name("slot");
+  if (slot.empty()) slot = f.cell("Input.slot"), slot_field = "Input.slot";
+  if (!slot.empty()) {
+    const auto n = parse_int(slot);
+    if (!n || *n < 1 || *n > 100000000)
+      f.fail(slot_field, "expected a positive integer, got \"" + slot + "\"");
+    r.slot = static_cast<int>(*n);
+  }
+  r.scenario = f.cell("Input.scenario");
+  const std::string videos = f.cell("Input.videos");  // split() views into it
+  for (auto v : split(videos, ';'))
+    if (!trim(v).empty()) r.input_videos.emplace_back(trim(v));
+  for (int k : positions) {
+    RatingAnswer a;
+    a.position = k;
+    const std::string p = "r" + std::to_string(k) + "_";
+    a.video = f.answer(p + "video");
+    for (size_t i = 0; i < kRatingItems.size(); ++i)
+      a.values[i] = parse_rating(f, p + std::string(kRatingItems[i]), 1, 5);
+    a.plays = parse_rating(f, p + "plays", 0, 1000000);
+    r.ratings.push_back(std::move(a));
+  }
+  const std::string att = f.answer("attention_passed");
+  if (att == "1" || att == "true" || att == "TRUE" || att == "True")
+    r.attention_passed = true;
+  else if (att == "0" || att == "false" || att == "FALSE" || att == "False")
+    r.attention_passed = false;
+  else if (!att.empty())
+    f.fail(f.field_name("attention_passed"), "expected 1 or 0, got \"" + att + "\"");
+  r.attention_response = f.answer("attention_response");
+  r.age = f.answer("age");
+  r.gender = f.answer("gender");
+  return r;
+}
+
+}  // namespace
+
+std::optional<std::int64_t> parse_mturk_time(std::string_view text) {
+  const auto t = split_whitespace(text);
+  if (t.size() != 6) return std::nullopt;
+  if (std::find(kDays.begin(), kDays.end(), t[0]) == kDays.end()) return std::nullopt;
+  const auto mon = std::find(kMonths.begin(), kMonths.end(), t[1]);
+  if (mon == kMonths.end()) return std::nullopt;
+  const auto day = parse_int(t[2]);
+  const auto year = parse_int(t[5]);
+  const auto hms = split(t[3], ':');
+  if (!day || !year || *day < 1 || *day > 31 || *year < 1970 || *year > 9999 || hms.size() != 3)
+    return std::nullopt;
+  const auto h = parse_int(hms[0]), m = parse_int(hms[1]), s = parse_int(hms[2]);
+  if (!h || !m || !s || *h < 0 || *h > 23 || *m < 0 || *m > 59 || *s < 0 || *s > 60)
+    return std::nullopt;
+  long offset_h;
+  if (t[4] == "PST")
+    offset_h = -8;
+  else if (t[4] == "PDT")
+    offset_h = -7;
+  else if (t[4] == "UTC" || t[4] == "GMT")
+    offset_h = 0;
+  else
+    return std::nullopt;
+  const auto month_index = static_cast<unsigned>(mon - kMonths.begin()) + 1;
+  const std::int64_t local =
+      days_from_civil(static_cast<int>(*year), month_index, static_cast<unsigned>(*day)) * 86400 +
+      *h * 3600 + *m * 60 + *s;
+  return local - offset_h * 3600;
+}
+
+std::string format_mturk_time(std::int64_t utc_s) {
+  using namespace std::chrono;
+  const bool dst = pacific_dst(utc_s);
+  const std::int64_t local = utc_s + (dst ? -7 : -8) * 3600;
+  const auto d = floor<days>(sys_seconds{seconds{local}});
+  const year_month_day ymd{d};
+  const long sec = static_cast<long>(local - d.time_since_epoch().count() * 86400);
+  return std::string(kDays[weekday{d}.c_encoding()]) + " " +
+         std::string(kMonths[static_cast<unsigned>(ymd.month()) - 1]) + " " +
+         two(static_cast<unsigned>(ymd.day())) + " " + two(sec / 3600) + ":" + two(sec / 60 % 60) +
+         ":" + two(sec % 60) + (dst ? " PDT " : " PST ") +
+         std::to_string(static_cast<int>(ymd.year()));
+}
+
+MturkBatch parse_mturk_batch_results(std::string_view bytes, std::string_view source) {
+  const std::string src(source);
+  if (bytes.find('\0') != std::string_view::npos)
+    throw InputError(src, 0, "",
+                     "not a text file (NUL bytes); expected an MTurk batch results CSV");
+  MturkBatch batch;
+  std::string text;
+  if (bytes.starts_with("\xEF\xBB\xBF")) {
+    bytes.remove_prefix(3);
+    batch.encoding = "utf-8-bom";
+  } else {
+    batch.encoding = "utf-8";
+  }
+  if (detail::is_valid_utf8(bytes)) {
+    text.assign(bytes);
+  } else {
+    text = detail::windows1252_to_utf8(bytes);
+    batch.encoding = "windows-1252";
+  }
+  CsvOptions options;
+  options.comment = std::nullopt;
+  const CsvTable table = parse_csv_table(text, source, options);
+  std::map<std::string, size_t, std::less<>> columns;
+  for (size_t i = 0; i < table.header.size(); ++i)
+    columns.emplace(std::string(trim(table.header[i])), i);
+  for (const char* required : {"AssignmentId", "WorkerId", "AssignmentStatus"})
+    if (!columns.count(required))
+      throw InputError(src, 1, required,
+                       "missing column; expected an MTurk batch results CSV header");
+  std::vector<std::string> names;
+  for (const auto& [name, i] : columns)
+    names.push_back(name);
+  const bool json_answers =
+      !columns.count("Answer.r1_video") && columns.count("Answer.taskAnswers");
+  std::vector<int> positions;
+  if (!json_answers) {
+    positions = rating_positions(names, "Answer.r");
+    if (positions.empty() || positions.front() != 1)
+      throw InputError(src, 1, "Answer.r1_video", "missing column (docs/formats.md MTurk answers)");
+    for (int k : positions) {
+      const std::string p = "Answer.r" + std::to_string(k) + "_";
+      for (std::string_view item : {"video", "submissive", "withdrawn", "dominant", "confident"})
+        if (!columns.count(p + std::string(item)))
+          throw InputError(src, 1, p + std::string(item), "missing column");
+    }
+    if (!columns.count("Answer.attention_passed"))
+      throw InputError(src, 1, "Answer.attention_passed", "missing column");
+  }
+  long row_number = 0;
+  for (const auto& record : table.rows) {
+    ++row_number;
+    const size_t n = table.header.size(), m = record.fields.size();
+    RowFields f(columns, record, source, row_number);
+    if (m > n)
+      f.fail("", "has " + std::to_string(m) + " fields, the header has " + std::to_string(n));
+    for (size_t i = m; i < n; ++i) {
+      const auto name = trim(table.header[i]);
+      if (name != "Approve" && name != "Reject")
+        f.fail(std::string(name), "missing: the row has " + std::to_string(m) +
+                                      " fields, the header " + std::to_string(n) +
+                                      " (truncated file?)");
+    }
+    std::vector<int> row_positions = positions;
+    if (json_answers) {
+      f.load_task_answers();
+      std::vector<std::string> keys;
+      nlohmann::json j = nlohmann::json::parse(f.cell("Answer.taskAnswers"));
+      if (j.is_array()) j = j[0];
+      for (const auto& [key, value] : j.items())
+        keys.push_back("r" + key.substr(key.starts_with("r") ? 1 : 0));
+      row_positions = rating_positions(keys, "r");
+      if (row_positions.empty()) f.fail("Answer.taskAnswers[r1_video]", "missing");
+    }
+    batch.rows.push_back({read_row(f, row_positions), record.line, row_number});
+  }
+  return batch;
+}
+
+std::string format_mturk_batch_results(std::span<const SlotResponse> responses,
+                                       const MturkBatchOptions& o) {
+  // The answer fields every row carries (union over rows), sorted as MTurk sorts them.
+  std::vector<std::string> answer_fields{"attention_passed", "attention_response", "age", "gender",
+                                         "slot"};
+  size_t max_positions = 0;
+  for (const auto& r : responses)
+    max_positions = std::max(max_positions, r.ratings.size());
+  for (size_t k = 1; k <= max_positions; ++k) {
+    const std::string p = "r" + std::to_string(k) + "_";
+    answer_fields.push_back(p + "video");
+    for (auto item : kRatingItems)
+      answer_fields.push_back(p + std::string(item));
+    answer_fields.push_back(p + "plays");
+  }
+  for (auto& a : answer_fields)
+    a = "Answer." + a;
+  std::sort(answer_fields.begin(), answer_fields.end());
+
+  std::vector<std::string> header(kFixedColumns.begin(), kFixedColumns.end());
+  for (const char* c : {"Input.slot", "Input.scenario", "Input.videos"})
+    header.emplace_back(c);
+  header.insert(header.end(), answer_fields.begin(), answer_fields.end());
+  header.emplace_back("Approve");
+  header.emplace_back("Reject");
+
+  auto append_quoted = [](std::string& out, std::string_view v) {
+    out += '"';
+    for (char c : v) {
+      if (c == '"') out += '"';
+      out += c;
+    }
+    out += '"';
+  };
+  std::string out;
+  auto write_record = [&](const std::vector<std::string>& fields) {
+    if (!out.empty()) out += "\r\n";
+    for (size_t i = 0; i < fields.size(); ++i) {
+      if (i) out += ',';
+      append_quoted(out, fields[i]);
+    }
+  };
+  write_record(header);
+  const std::string created = format_mturk_time(o.creation_time_utc_s);
+  const std::int64_t lifetime_s = 7 * 86400, auto_approval_s = 3 * 86400;
+  for (size_t n = 0; n < responses.size(); ++n) {
+    const SlotResponse& r = responses[n];
+    const std::int64_t accept =
+        r.accept_time_utc_s.value_or(o.creation_time_utc_s + 60 * static_cast<std::int64_t>(n));
+    const std::int64_t submit = r.submit_time_utc_s.value_or(accept + r.work_time_s.value_or(600));
+    std::map<std::string, std::string> cell;
+    cell["HITId"] = r.hit_id.empty() ? "3PDMHIT" + std::to_string(r.slot) : r.hit_id;
+    cell["HITTypeId"] = "3PDMTYPE" + std::to_string(o.batch_id);
+    cell["Title"] = o.title;
+    cell["Description"] = "Watch six short crowd videos and rate the highlighted pedestrian.";
+    cell["Keywords"] = "video, rating, pedestrians, survey";
+    cell["Reward"] = o.reward;
+    cell["CreationTime"] = created;
+    cell["MaxAssignments"] = "1";
+    cell["RequesterAnnotation"] = "BatchId:" + std::to_string(o.batch_id) + ";";
+    cell["AssignmentDurationInSeconds"] = "3600";
+    cell["AutoApprovalDelayInSeconds"] = std::to_string(auto_approval_s);
+    cell["Expiration"] = format_mturk_time(o.creation_time_utc_s + lifetime_s);
+    cell["AssignmentId"] = r.assignment_id;
+    cell["WorkerId"] = r.participant;
+    cell["AssignmentStatus"] = r.status;
+    cell["AcceptTime"] = format_mturk_time(accept);
+    cell["SubmitTime"] = format_mturk_time(submit);
+    cell["AutoApprovalTime"] = format_mturk_time(submit + auto_approval_s);
+    if (r.status == "Approved") cell["ApprovalTime"] = format_mturk_time(submit + 3600);
+    if (r.status == "Rejected") cell["RejectionTime"] = format_mturk_time(submit + 3600);
+    cell["RequesterFeedback"] = r.requester_feedback;
+    cell["WorkTimeInSeconds"] = std::to_string(submit - accept);
+    for (const char* rate :
+         {"LifetimeApprovalRate", "Last30DaysApprovalRate", "Last7DaysApprovalRate"})
+      cell[rate] = "100% (1/1)";
+    cell["Input.slot"] = r.slot > 0 ? std::to_string(r.slot) : "";
+    cell["Input.scenario"] = r.scenario;
+    std::string videos;
+    for (const auto& v : r.input_videos)
+      videos += (videos.empty() ? "" : ";") + v;
+    cell["Input.videos"] = videos;
+    cell["Answer.slot"] = r.slot > 0 ? std::to_string(r.slot) : "";
+    cell["Answer.attention_passed"] = r.attention_passed ? (*r.attention_passed ? "1" : "0") : "";
+    cell["Answer.attention_response"] = r.attention_response;
+    cell["Answer.age"] = r.age;
+    cell["Answer.gender"] = r.gender;
+    for (const auto& a : r.ratings) {
+      const std::string p = "Answer.r" + std::to_string(a.position) + "_";
+      cell[p + "video"] = a.video;
+      for (size_t i = 0; i < kRatingItems.size(); ++i)
+        cell[p + std::string(kRatingItems[i])] = a.values[i] ? std::to_string(*a.values[i]) : "";
+      cell[p + "plays"] = a.plays ? std::to_string(*a.plays) : "";
+    }
+    std::vector<std::string> fields;
+    for (size_t i = 0; i + 2 < header.size(); ++i)
+      fields.push_back(cell[header[i]]);  // no Approve/Reject
+    write_record(fields);
+  }
+  return out;
+}
+
+void write_mturk_batch_results(const std::filesystem::path& path,
+                               std::span<const SlotResponse> responses,
+                               const MturkBatchOptions& options) {
+  write_file_atomic(path, format_mturk_batch_results(responses, options));
+}
+
+}  // namespace pdm::study
