@@ -3,11 +3,9 @@
 // spacing. Circle parameters throughout. Run with --benchmark_repetitions for medians.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <random>
 
 #include "pdm/sim/world.h"
@@ -51,34 +49,22 @@ World make_ring(int n) {
   return world;
 }
 
-double resident_bytes() {
-  long pages = 0;
-  long resident = 0;
-  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
-    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
-    std::fclose(f);
-  }
-  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
-}
-
 void BM_WorldStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   const auto layout = static_cast<Layout>(state.range(2));
-  const double rss_before = resident_bytes();
   World world = layout == kGrid ? make_grid(n) : make_ring(n);
   world.set_threads(threads);
   for (int i = 0; i < 10; ++i)
     world.step();  // warm-up: buffers sized, caches hot
-  const double rss_after = resident_bytes();
   for (auto _ : state) {
     world.step();
     benchmark::ClobberMemory();
   }
+  // Process-wide peak (it only grows): run one size alone with --benchmark_filter for its own.
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   state.counters["agents"] = n;
-  state.counters["world_bytes_per_agent"] = (rss_after - rss_before) / n;
   state.counters["peak_rss_MiB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
   state.counters["agent_steps_per_s"] =
       benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
