@@ -24,6 +24,9 @@ void register_all(CLI::App& app) {
   register_study(app);
   register_study_site(app);
   register_vehicle(app);
+  register_fit(app);
+  register_model(app);
+  register_simulate_raters(app);
 }
 
 }  // namespace

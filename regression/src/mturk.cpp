@@ -210,3 +210,16 @@ std::string mturk_batch_results(const Panel& panel, std::span<const PlanSlot> pl
 }
 
 }  // namespace pdm::regression
+
+namespace pdm::regression {
+
+std::string simulate_batch_results(std::span<const PanelVideo> videos,
+                                   std::span<const PlanSlot> plan, const Model& truth,
+                                   const RaterModel& raters, std::uint64_t seed, Panel* panel_out) {
+  Panel panel = simulate_panel(videos, plan, truth, raters, seed);
+  std::string csv = mturk_batch_results(panel, plan);
+  if (panel_out) *panel_out = std::move(panel);
+  return csv;
+}
+
+}  // namespace pdm::regression

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "pdm/common/motion_parameters.h"
 #include "pdm/regression/fit.h"
@@ -69,5 +70,24 @@ Model paper_model();
 
 /// d clamped to [0, 1], for uses that need a [0, 1] quantity (e.g. the synthetic panel's truth).
 double clamp_dominance(double d);
+
+/// A prediction with what a reader needs to trust it.
+struct Prediction {
+  MotionParameters parameters{};
+  MotionParameters x{};                    ///< normalised with the model's normalisation
+  double d = 0;                            ///< raw D · x (+ intercept), never clamped
+  bool outside_unit = false;               ///< d < 0 or d > 1
+  std::vector<std::string> outside_range;  ///< keys outside the study's min..max
+};
+Prediction predict(const Model& model, const MotionParameters& p, std::string_view scenario = {});
+
+/// "neighbor_dist=20,radius=1.1": keys of DESIGN.md §2; unnamed keys keep the model's defaults.
+/// Throws InputError naming the key or value.
+MotionParameters parse_parameter_assignments(std::string_view text, const Model& model);
+/// "a,b,c,d,e": the five values in DESIGN.md §2 order.
+MotionParameters parse_parameter_list(std::string_view text);
+
+/// A human-readable summary (form, D, normalisation, data, statistics), several lines.
+std::string describe_model(const Model& model);
 
 }  // namespace pdm::regression

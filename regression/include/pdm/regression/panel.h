@@ -94,4 +94,10 @@ std::vector<PanelVideo> uniform_design(int per_scenario, std::uint64_t seed);
 /// empty on every row. Times are US Pacific (PST/PDT) from a fixed epoch, so output is seeded.
 std::string mturk_batch_results(const Panel& panel, std::span<const PlanSlot> plan);
 
+/// simulate_panel then mturk_batch_results (what `pdm study simulate-raters` writes).
+std::string simulate_batch_results(std::span<const PanelVideo> videos,
+                                   std::span<const PlanSlot> plan, const Model& truth,
+                                   const RaterModel& raters, std::uint64_t seed,
+                                   Panel* panel_out = nullptr);
+
 }  // namespace pdm::regression

@@ -1,0 +1,59 @@
+// `pdm fit`: fit the Pedestrian Dominance Model to study labels, cross-validate, bootstrap, and
+// write model.json plus a report (results/fit_report.h).
+#include "pdm/regression/fit.h"
+
+#include <cstdio>
+
+#include "pdm/common/text.h"
+#include "pdm/results/fit_report.h"
+#include "verbs.h"
+
+namespace pdm::cli {
+
+void register_fit(CLI::App& app) {
+  struct Options {
+    std::string labels, ratings, form = "no_intercept", out;
+    double lambda = 0;
+    bool per_scenario = false;
+    int bootstrap = 1000;
+    std::uint64_t seed = 1;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "fit", "fit the PDM (d = D . x) to per-video labels; LOOCV, bootstrap, model.json, report");
+  cmd->add_option("--labels", o->labels, "labels CSV (pdm study labels)")->required();
+  cmd->add_option("--ratings", o->ratings,
+                  "long ratings CSV participant,video,item,value (enables the rater bootstrap "
+                  "and the rater/video error split)");
+  cmd->add_option("--form", o->form, "no_intercept (the paper's) | intercept | ridge")
+      ->capture_default_str();
+  cmd->add_option("--lambda", o->lambda, "ridge penalty (form ridge only)");
+  cmd->add_flag("--per-scenario", o->per_scenario, "also fit each scenario on its own videos");
+  cmd->add_option("--bootstrap", o->bootstrap, "bootstrap replicates (0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "bootstrap seed")->capture_default_str();
+  cmd->add_option("-o,--out", o->out, "output folder (model.json, report.md/html, figures/)")
+      ->required();
+  cmd->callback([o] {
+    results::FitJob job;
+    job.labels_path = o->labels;
+    if (!o->ratings.empty()) job.ratings_path = o->ratings;
+    job.options.form = regression::parse_form(o->form);
+    job.options.lambda = o->lambda;
+    job.per_scenario = o->per_scenario;
+    job.bootstrap_replicates = o->bootstrap;
+    job.seed = o->seed;
+    job.out_dir = o->out;
+    const auto s = results::run_fit(job);
+    std::printf("fit %s: n=%d, R2 (uncentred) %s, LOOCV MAE %s (accuracy %s %%)\n",
+                std::string(regression::form_name(s.fit.form)).c_str(), s.fit.n,
+                format_fixed(s.fit.r2_uncentred, 3).c_str(), format_fixed(s.loocv.mae, 4).c_str(),
+                format_fixed(100 * (1 - s.loocv.mae), 1).c_str());
+    for (const auto& c : s.fit.coefficients)
+      std::printf("  %-17s %8s  (SE %s)\n", c.key.c_str(), format_fixed(c.estimate, 4).c_str(),
+                  format_fixed(c.std_error, 4).c_str());
+    std::printf("wrote %zu files to %s\n", s.written.size(), o->out.c_str());
+  });
+}
+
+}  // namespace pdm::cli

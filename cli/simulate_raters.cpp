@@ -1,0 +1,63 @@
+// `pdm study simulate-raters`: a synthetic MTurk batch for a stimulus set and plan, from a
+// truth model and the rater model of docs/model.md.
+#include <cstdio>
+
+#include "pdm/common/error.h"
+#include "pdm/common/files.h"
+#include "pdm/regression/panel.h"
+#include "pdm/study/manifest.h"
+#include "pdm/study/plan.h"
+#include "verbs.h"
+
+namespace pdm::cli {
+
+void register_simulate_raters(CLI::App& app) {
+  auto& study = noun(app, "study", "perception study: plan, site, imports, labels");
+  struct Options {
+    std::string set, plan, truth = "paper", out;
+    std::uint64_t seed = 1;
+    regression::RaterModel raters;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = study.add_subcommand(
+      "simulate-raters", "synthetic rater panel: an MTurk batch results CSV for a set and plan");
+  cmd->add_option("set", o->set, "stimulus set folder (or its manifest.json)")->required();
+  cmd->add_option("--plan", o->plan, "plan.csv (pdm study plan)")->required();
+  cmd->add_option("--truth", o->truth, "truth model: paper or a model.json")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "panel seed")->capture_default_str();
+  cmd->add_option("--careless", o->raters.careless_share,
+                  "share of careless participants (random answers, fail the attention check)")
+      ->capture_default_str();
+  cmd->add_option("--video-sd", o->raters.video_sd,
+                  "sd of the per-video effect in dominance units (0 = raters are the only noise)")
+      ->capture_default_str();
+  cmd->add_option("--leniency-sd", o->raters.leniency_sd,
+                  "sd of per-rater leniency (dominance units)")
+      ->capture_default_str();
+  cmd->add_option("--concentration", o->raters.concentration,
+                  "Beta concentration of a rater's impression of a video (larger = less noise)")
+      ->capture_default_str();
+  cmd->add_option("-o,--out", o->out, "batch results CSV to write")->required();
+  cmd->callback([o] {
+    const auto manifest = study::read_manifest(o->set);
+    const auto plan = study::read_plan(o->plan, manifest);
+    std::vector<regression::PanelVideo> videos;
+    for (const auto& e : manifest.entries)
+      if (e.role == study::VideoRole::question) videos.push_back({e.id, e.scenario, e.parameters});
+    std::vector<regression::PlanSlot> slots;
+    for (const auto& s : plan.slots)
+      slots.push_back({s.slot, s.scenario, s.videos});
+    regression::Panel panel;
+    const auto csv = regression::simulate_batch_results(
+        videos, slots, regression::load_model(o->truth), o->raters, o->seed, &panel);
+    write_file_atomic(o->out, csv);
+    int careless = 0;
+    for (const auto& p : panel.participants)
+      careless += p.careless ? 1 : 0;
+    std::printf("simulated %zu participants (%d careless) over %zu videos, seed %llu -> %s\n",
+                panel.participants.size(), careless, videos.size(),
+                static_cast<unsigned long long>(o->seed), o->out.c_str());
+  });
+}
+
+}  // namespace pdm::cli
