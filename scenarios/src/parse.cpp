@@ -557,10 +557,84 @@ Scenario read_root(const Reader& root) {
   return s;
 }
 
+/// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour in a release build) on some
+/// non-ASCII code points where it tests for whitespace (upstream issues #190 and #295, found
+/// here by fuzzing). TOML allows non-ASCII only inside strings and comments, so we reject it
+/// elsewhere before toml++ sees it, and also right after a line-ending backslash in a
+/// multi-line basic string (the trigger of #190).
+void reject_unsafe_non_ascii(std::string_view text, const std::string& source) {
+  enum class State { normal, comment, basic, literal, ml_basic, ml_literal };
+  State state = State::normal;
+  long line = 1;
+  long column = 0;
+  bool after_line_continuation = false;
+  auto fail = [&](const char* where) {
+    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                     ": TOML syntax error: non-ASCII character " + where);
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c & 0xC0) != 0x80) ++column;  // count code points, not continuation bytes
+    if (c == '\n') {
+      ++line;
+      column = 0;
+    }
+    const auto starts = [&](std::string_view token) { return text.substr(i).starts_with(token); };
+    switch (state) {
+      case State::normal:
+        if (c >= 0x80) fail("outside a string or comment");
+        if (c == '#')
+          state = State::comment;
+        else if (starts("\"\"\""))
+          state = State::ml_basic, i += 2, column += 2;
+        else if (starts("'''"))
+          state = State::ml_literal, i += 2, column += 2;
+        else if (c == '"')
+          state = State::basic;
+        else if (c == '\'')
+          state = State::literal;
+        break;
+      case State::comment:
+        if (c == '\n') state = State::normal;
+        break;
+      case State::basic:
+        if (c == '\\')
+          ++i, ++column;
+        else if (c == '"' || c == '\n')
+          state = State::normal;
+        break;
+      case State::literal:
+        if (c == '\'' || c == '\n') state = State::normal;
+        break;
+      case State::ml_basic:
+        if (after_line_continuation) {
+          if (c >= 0x80) fail("right after a line-ending backslash in a multi-line string");
+          if (c != ' ' && c != '\t' && c != '\n' && c != '\r') after_line_continuation = false;
+        }
+        if (c == '\\') {
+          std::size_t j = i + 1;
+          while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r'))
+            ++j;
+          if (j < text.size() && text[j] == '\n')
+            after_line_continuation = true;
+          else
+            ++i, ++column;  // an escape: skip the escaped character
+        } else if (starts("\"\"\"")) {
+          state = State::normal, i += 2, column += 2;
+        }
+        break;
+      case State::ml_literal:
+        if (starts("'''")) state = State::normal, i += 2, column += 2;
+        break;
+    }
+  }
+}
+
 }  // namespace
 
 Scenario parse_scenario(std::string_view text, std::string_view source_name) {
   const std::string source(source_name);
+  reject_unsafe_non_ascii(text, source);
   toml::table table;
   try {
     table = toml::parse(text, source_name);

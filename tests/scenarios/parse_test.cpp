@@ -331,6 +331,20 @@ INSTANTIATE_TEST_SUITE_P(
                 R"(groups\[1\]\.origin: expected a number in \[-1000000, 1000000\])"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.label); });
 
+TEST(ScenarioParse, NonAsciiThatTomlppMishandlesIsRejectedCleanly) {
+  // toml++ 3.3.0 hits TOML_UNREACHABLE on these (upstream #190; the first found by our fuzzer).
+  EXPECT_EQ(error_of("aI= [[\xcf\xaf\x06"),
+            "bad.toml:1:7: TOML syntax error: non-ASCII character outside a string or comment");
+  EXPECT_EQ(error_of("s = \"\"\"\\\n\xc2\xa7\"\"\"\n"),
+            "bad.toml:2:1: TOML syntax error: non-ASCII character right after a line-ending "
+            "backslash in a multi-line string");
+  // Non-ASCII inside strings and comments stays allowed.
+  const std::string text = replace_once(kValid, "name = \"tiny\"",
+                                        "name = \"tiny\"  # \xc2\xa7 comment\n"
+                                        "description = \"caf\xc3\xa9 \xc2\xa7\"");
+  EXPECT_EQ(parse_scenario(text, "ok.toml").description, "caf\xc3\xa9 \xc2\xa7");
+}
+
 TEST(ScenarioParse, MissingFileNamesThePath) {
   try {
     load_scenario("/nonexistent/pt.toml");

@@ -49,7 +49,9 @@ TEST_P(StudyRun, EveryoneArrivesWithoutOverlapOrWallPenetration) {
   ASSERT_TRUE(r.highlighted_arrival_time_s.has_value());
   EXPECT_LE(r.max_body_overlap_m, kBodyOverlapTolerance_m);
   EXPECT_EQ(r.wall_crossings, 0);
-  if (!s.obstacles.empty()) EXPECT_GE(r.min_wall_clearance_m, -kBodyOverlapTolerance_m);
+  if (!s.obstacles.empty()) {
+    EXPECT_GE(r.min_wall_clearance_m, -kBodyOverlapTolerance_m);
+  }
   // The highlighted agent walks at least the straight distance, and not absurdly more.
   const double straight = std::hypot(s.highlighted_agent().goal->x - s.highlighted_agent().start.x,
                                      s.highlighted_agent().goal->y - s.highlighted_agent().start.y);

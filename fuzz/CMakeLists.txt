@@ -1,0 +1,13 @@
+# libFuzzer targets (cmake --preset fuzz; clang-14). tools/fuzz.sh builds and runs them.
+# The parser libraries are instrumented for coverage (fuzzer-no-link) and sanitizers; the
+# fuzz target links libFuzzer's main.
+set(PDM_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+foreach(lib pdm_scenarios pdm_common)
+  target_compile_options(${lib} PRIVATE ${PDM_FUZZ_FLAGS})
+endforeach()
+
+add_executable(scenario_fuzz scenario_fuzz.cpp)
+target_compile_options(scenario_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(scenario_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(scenario_fuzz PRIVATE pdm_build_flags pdm::scenarios)
+set_target_properties(scenario_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
