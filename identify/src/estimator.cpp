@@ -583,7 +583,9 @@ IdentifyResult Estimator::run(Progress* progress) {
     for (auto t : alive)
       if (last[t] >= frame) stepping.push_back(t);
     const int threads = std::max(1, s_.threads);
-#pragma omp parallel for schedule(dynamic, 4) num_threads(threads)
+// Small frames run serially: a parallel region per frame costs more than it saves there (and
+// spin-waiting threads on a busy machine cost a lot more).
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (stepping.size() >= 32)
     for (std::size_t k = 0; k < stepping.size(); ++k) {
       Filter& f = filters_[stepping[k]];
       // Neighbour candidates: nearest first, within the members' largest neighbour distance.
