@@ -4,7 +4,12 @@ find_package(CLI11 REQUIRED)
 add_executable(pdm
   main.cpp
   # verbs (one file each; keep this list sorted)
+  fit.cpp
+  model.cpp
   render.cpp
+  simulate_raters.cpp
+  stimuli.cpp
+  study.cpp
   study_site.cpp
   vehicle.cpp
 )
@@ -13,5 +18,6 @@ target_link_libraries(pdm PRIVATE pdm_build_flags CLI11::CLI11 pdm::common)
 target_link_libraries(pdm PRIVATE pdm::navigation)
 target_link_libraries(pdm PRIVATE pdm::study)
 target_link_libraries(pdm PRIVATE pdm::renderer pdm::scenarios)
+target_link_libraries(pdm PRIVATE pdm::regression pdm::results pdm::study)
 set_target_properties(pdm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS pdm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -20,9 +20,14 @@ namespace {
 
 void register_all(CLI::App& app) {
   // Verb registrations (one per verb file), in the order `pdm --help` lists them.
-  register_render(app);
+  register_stimuli(app);
+  register_study(app);
   register_study_site(app);
   register_vehicle(app);
+  register_fit(app);
+  register_model(app);
+  register_render(app);
+  register_simulate_raters(app);
 }
 
 }  // namespace
