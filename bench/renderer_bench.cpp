@@ -88,7 +88,8 @@ BENCHMARK(BM_RenderHalf)
     ->Args({1280, 720, 4})
     ->Args({1280, 720, 1})
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 // Encoding alone (swscale is not included: frames are already YUV): 1920x540 composites of
 // real rendered halves, x264 veryfast CRF 20, one encoder thread.
@@ -122,7 +123,11 @@ void BM_Encode1920x540(benchmark::State& state) {
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Encode1920x540)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Encode1920x540)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(3);
 
 // One question video's whole per-frame job: render the question half (MSAA 4x, 960x540),
 // convert, copy the cached reference half, encode the 1920x540 composite.
@@ -150,7 +155,11 @@ void BM_StimulusFrame(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(frames) * 60.0 / kSetFrames,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_StimulusFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_StimulusFrame)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(2);
 
 }  // namespace
 
