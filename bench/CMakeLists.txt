@@ -9,3 +9,5 @@ endfunction()
 
 pdm_add_bench(sim_bench SOURCES sim_bench.cpp DEPS pdm::sim)
 pdm_add_bench(renderer_bench SOURCES renderer_bench.cpp DEPS pdm::renderer)
+pdm_add_bench(identify_bench SOURCES identify_bench.cpp DEPS pdm::identify)
+target_compile_definitions(identify_bench PRIVATE PDM_BENCH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

@@ -10,6 +10,7 @@ add_executable(pdm
   simulate_raters.cpp
   stimuli.cpp
   study.cpp
+  identify.cpp
   study_site.cpp
   vehicle.cpp
 )
@@ -19,5 +20,6 @@ target_link_libraries(pdm PRIVATE pdm::navigation)
 target_link_libraries(pdm PRIVATE pdm::study)
 target_link_libraries(pdm PRIVATE pdm::renderer pdm::scenarios)
 target_link_libraries(pdm PRIVATE pdm::regression pdm::results pdm::study)
+target_link_libraries(pdm PRIVATE pdm::identify)
 set_target_properties(pdm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS pdm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

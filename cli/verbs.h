@@ -21,4 +21,5 @@ void register_fit(CLI::App& app);    // fit.cpp: `fit`
 void register_model(CLI::App& app);  // model.cpp: `model predict|show`
 void register_render(CLI::App& app);  // render.cpp: `render`
 void register_simulate_raters(CLI::App& app);  // simulate_raters.cpp: `study simulate-raters`
+void register_identify(CLI::App& app);  // identify.cpp: `identify`
 }  // namespace pdm::cli

@@ -1,0 +1,78 @@
+// `pdm identify`: per-pedestrian motion parameters and dominance from observed trajectories
+// (ETH obsmat, frame-id-x-y text, CSV). docs/identify.md describes the method and the outputs.
+#include <cstdio>
+#include <memory>
+
+#include "pdm/common/error.h"
+#include "pdm/common/text.h"
+#include "pdm/identify/run.h"
+#include "verbs.h"
+
+namespace pdm::cli {
+
+void register_identify(CLI::App& app) {
+  struct Options {
+    identify::IdentifyRunOptions run;
+    std::string format = "auto";
+    double fps = 0;
+    std::vector<std::string> columns;
+    bool quiet = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "identify",
+      "estimate each pedestrian's five motion parameters and dominance from trajectories");
+  cmd->add_option("TRAJECTORIES", o->run.input, "obsmat.txt, frame-id-x-y text or CSV")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--out", o->run.out_dir, "output folder")->required();
+  cmd->add_option("--format", o->format, "auto|eth|xy4|csv")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "eth", "xy4", "csv"}));
+  cmd->add_option("--fps", o->fps,
+                  "frame-number rate (frames/s); ETH default 15 (seq_eth); xy4/csv: t = frame/fps");
+  cmd->add_option("--dt", o->run.import.dt_s,
+                  "seconds between consecutive annotations (xy4/csv without --fps or time column)")
+      ->capture_default_str();
+  cmd->add_option("--columns", o->columns,
+                  "CSV column names, e.g. id=person x=east y=north time=t frame=f")
+      ->delimiter(',');
+  cmd->add_option("--model", o->run.model, "paper (built in) or a model.json")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->run.estimator.seed, "seed (per pedestrian: hash(seed, id))")
+      ->capture_default_str();
+  cmd->add_option("--threads", o->run.estimator.threads,
+                  "worker threads (results do not depend on it)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--noise", o->run.estimator.measurement_noise_m,
+                  "position measurement noise sigma (m)")
+      ->capture_default_str();
+  cmd->add_option("--window", o->run.estimator.window_s, "evidence memory (s)")
+      ->capture_default_str();
+  cmd->add_option("--members", o->run.estimator.kinematic_members, "EAKF members per pedestrian")
+      ->capture_default_str();
+  cmd->add_option("--particles", o->run.estimator.parameter_particles,
+                  "interaction-parameter particles per pedestrian")
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
+  cmd->callback([o] {
+    o->run.import.format = identify::parse_track_format(o->format);
+    if (o->fps > 0) o->run.import.fps = o->fps;
+    for (const auto& c : o->columns) {
+      const auto eq = c.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == c.size())
+        throw InputError("--columns: expected key=name (keys: frame, time, id, x, y), got '" + c +
+                         "'");
+      const std::string key = c.substr(0, eq);
+      if (key != "frame" && key != "time" && key != "id" && key != "x" && key != "y")
+        throw InputError("--columns: unknown key '" + key + "' (expected frame, time, id, x or y)");
+      o->run.import.csv_columns[key] = c.substr(eq + 1);
+    }
+    o->run.progress = !o->quiet;
+    const auto report = identify::run_identify(o->run);
+    std::fputs(report.summary.c_str(), stdout);
+  });
+}
+
+}  // namespace pdm::cli
