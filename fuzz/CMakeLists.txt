@@ -11,3 +11,11 @@ target_compile_options(scenario_fuzz PRIVATE -fsanitize=fuzzer,address,undefined
 target_link_options(scenario_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(scenario_fuzz PRIVATE pdm_build_flags pdm::scenarios)
 set_target_properties(scenario_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+
+# Trajectory importers (ETH obsmat, frame-id-x-y, CSV).
+target_compile_options(pdm_identify PRIVATE ${PDM_FUZZ_FLAGS})
+add_executable(identify_import_fuzz identify_import_fuzz.cpp)
+target_compile_options(identify_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(identify_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(identify_import_fuzz PRIVATE pdm_build_flags pdm::identify)
+set_target_properties(identify_import_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
