@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -15,24 +16,32 @@
 namespace pdm::study {
 namespace {
 
+// The scenario's crowd seed: `crowd_seed` or `seed`, at the top level or in a top-level table
+// (the study scenarios keep it in [simulation]).
+constexpr std::array<std::string_view, 2> kSeedKeys{"crowd_seed", "seed"};
+
 std::optional<std::uint64_t> toml_seed(const toml::table& table) {
-  if (auto v = table["seed"].value<std::int64_t>(); v && *v >= 0)
-    return static_cast<std::uint64_t>(*v);
-  for (const auto& [key, node] : table)
+  for (auto key : kSeedKeys)
+    if (auto v = table[key].value<std::int64_t>(); v && *v >= 0)
+      return static_cast<std::uint64_t>(*v);
+  for (const auto& [name, node] : table)
     if (const auto* sub = node.as_table())
-      if (auto v = (*sub)["seed"].value<std::int64_t>(); v && *v >= 0)
-        return static_cast<std::uint64_t>(*v);
+      for (auto key : kSeedKeys)
+        if (auto v = (*sub)[key].value<std::int64_t>(); v && *v >= 0)
+          return static_cast<std::uint64_t>(*v);
   return std::nullopt;
 }
 
 std::optional<std::uint64_t> json_seed(const nlohmann::json& j) {
   if (!j.is_object()) return std::nullopt;
-  if (auto it = j.find("seed"); it != j.end() && it->is_number_unsigned())
-    return it->get<std::uint64_t>();
-  for (const auto& [key, value] : j.items())
+  for (auto key : kSeedKeys)
+    if (auto it = j.find(key); it != j.end() && it->is_number_unsigned())
+      return it->get<std::uint64_t>();
+  for (const auto& [name, value] : j.items())
     if (value.is_object())
-      if (auto it = value.find("seed"); it != value.end() && it->is_number_unsigned())
-        return it->get<std::uint64_t>();
+      for (auto key : kSeedKeys)
+        if (auto it = value.find(key); it != value.end() && it->is_number_unsigned())
+          return it->get<std::uint64_t>();
   return std::nullopt;
 }
 

@@ -63,6 +63,14 @@ TEST(Design, ScenarioSeedAndHashComeFromTheFile) {
   EXPECT_EQ(s.sha256, sha256_file(test::data_dir() / "scenarios/corridor.toml"));
   EXPECT_EQ(load_scenario_source(test::data_dir() / "scenarios/json_scene.json").crowd_seed, 5u);
   EXPECT_THROW(load_scenario_source(test::data_dir() / "scenarios/no_seed.toml"), InputError);
+  // The repository's study scenarios keep it as [simulation] crowd_seed.
+  const auto pt = pdm::testing::source_dir() / "scenarios/pass_through.toml";
+  if (std::filesystem::exists(pt)) {
+    const auto real = load_scenario_source(pt);
+    EXPECT_EQ(real.id, "pass_through");
+    EXPECT_EQ(real.sha256, sha256_file(pt));
+    EXPECT_GT(real.crowd_seed, 0u);
+  }
 }
 
 TEST(Design, LatinHypercubePutsOneVideoInEachStratum) {

@@ -19,7 +19,7 @@ struct ScenarioSource {
 };
 
 /// Reads a scenario file (TOML or JSON): id = file stem, SHA-256 of its bytes, and its seed
-/// (top-level `seed`, or `seed` inside a top-level table such as [simulation] or [crowd]).
+/// (`crowd_seed` or `seed`, top level or inside a top-level table such as [simulation]).
 /// Throws InputError naming the file when it cannot be read or has no seed.
 ScenarioSource load_scenario_source(const std::filesystem::path& file);
 
