@@ -194,9 +194,11 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
   for (const auto& e : report.result.pedestrians)
     ++counts[static_cast<int>(e.parameters[2].identifiability)];
   out << "identify: " << report.tracks << " pedestrians, " << report.frames << " frames ("
-      << track_format_name(options.import.format) << " input, dt "
-      << format_fixed(tracks.nominal_dt_s, 3) << " s), model " << model.name << ", seed " << s.seed
-      << "\n";
+      << track_format_name(options.import.format == TrackFormat::automatic
+                               ? detect_track_format(text, options.input.string())
+                               : options.import.format)
+      << " input, dt " << format_fixed(tracks.nominal_dt_s, 3) << " s), model " << model.name
+      << ", seed " << s.seed << "\n";
   out << "   id frames  pref_speed        horizon           radius         d [5%, 95%]\n";
   std::size_t shown = 0;
   for (const auto& e : report.result.pedestrians) {

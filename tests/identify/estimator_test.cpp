@@ -39,7 +39,7 @@ TEST(Estimator, LoneWalkerGivesSpeedAndFlagsInteractionParametersUnidentifiable)
 
 TEST(Estimator, DeterministicAndIndependentOfThreadCount) {
   SyntheticCrowdSettings s;
-  s.agents = 24;
+  s.agents = 48;  // >= 32 pedestrians per frame: the parallel path runs
   s.duration_s = 12;
   const auto crowd = simulate_synthetic_crowd(s);
   EstimatorSettings one;
