@@ -5,7 +5,7 @@ find_package(tomlplusplus REQUIRED)
 get_target_property(PDM_NAV_TOMLPP_INCLUDE tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
 
 pdm_add_library(navigation
-  SOURCES src/complementary.cpp src/crowd.cpp src/vehicle.cpp src/vehicle_file.cpp
+  SOURCES src/complementary.cpp src/crowd.cpp src/crowd_identify.cpp src/vehicle.cpp src/vehicle_file.cpp
   PUBLIC_DEPS pdm::common
-  PRIVATE_DEPS pdm::sim pdm::scenarios OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS pdm::sim pdm::scenarios pdm::identify pdm::regression OpenMP::OpenMP_CXX)
 target_include_directories(pdm_navigation SYSTEM PRIVATE ${PDM_NAV_TOMLPP_INCLUDE})

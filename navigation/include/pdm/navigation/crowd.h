@@ -110,8 +110,9 @@ struct CrowdSummary {
 };
 
 /// The estimator the robots use by default: the identification runtime (identify/) on the
-/// noisy window, with the paper's model; deterministic for a seed.
-DominanceEstimator identify_estimator(int ensemble_size = 32);
+/// noisy window, with the paper's model and its default settings except the measurement noise
+/// (sigma, m); deterministic for a seed.
+DominanceEstimator identify_estimator(double measurement_noise_m = 0.05);
 
 /// Runs `settings.seeds` seeded runs of the scenario. Throws pdm::InputError on a bad scenario
 /// or settings (file, field and what was expected).

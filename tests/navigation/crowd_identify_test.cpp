@@ -1,0 +1,54 @@
+// Acceptance runs of the robot in the crowd with the real perception: the identification runtime
+// on noisy tracks. 100 seeded runs per demonstration scenario.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "pdm/navigation/crowd.h"
+#include "testing.h"
+
+namespace pdm::navigation {
+namespace {
+
+void acceptance(const std::string& name) {
+  CrowdSettings s;
+  s.seeds = 100;
+  s.threads = 2;
+  const auto summary =
+      run_crowd(pdm::testing::source_dir() / "scenarios/navigation" / (name + ".toml"), s,
+                identify_estimator());
+  // No body overlap with any pedestrian in any run.
+  EXPECT_EQ(summary.collision_rate, 0.0) << name;
+  EXPECT_GT(summary.min_distance_min_m, 2.0 * 0.25) << name;
+  // The robot's dominance follows the d_des it estimates (exact up to reachability) ...
+  EXPECT_LT(summary.gap_estimated_mean, 0.05) << name;
+  // ... and d_des from the estimates is close to the one from the true dominance (a loose bound:
+  // this measures the estimator's error, reported in docs/navigation.md).
+  EXPECT_LT(summary.gap_true_mean, 0.2) << name;
+  EXPECT_GE(summary.success_rate, 0.9) << name;
+  std::printf("%s: success %.3f collision %.3f min distance %.3f m gap(est) %.4f gap(true) %.4f\n",
+              name.c_str(), summary.success_rate, summary.collision_rate,
+              summary.min_distance_min_m, summary.gap_estimated_mean, summary.gap_true_mean);
+}
+
+TEST(CrowdAcceptance, RobotCrossingHundredSeeds) {
+  acceptance("robot_crossing");
+}
+TEST(CrowdAcceptance, RobotCorridorHundredSeeds) {
+  acceptance("robot_corridor");
+}
+
+TEST(CrowdAcceptance, DeterministicWithTheEstimator) {
+  CrowdSettings s;
+  s.seeds = 3;
+  const auto path = pdm::testing::source_dir() / "scenarios/navigation/robot_crossing.toml";
+  const auto a = run_crowd(path, s, identify_estimator(0.05));
+  s.threads = 2;
+  const auto b = run_crowd(path, s, identify_estimator(0.05));
+  EXPECT_EQ(crowd_complementarity_csv(a), crowd_complementarity_csv(b));
+  EXPECT_EQ(crowd_runs_csv(a), crowd_runs_csv(b));
+}
+
+}  // namespace
+}  // namespace pdm::navigation
