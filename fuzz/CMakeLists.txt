@@ -19,3 +19,11 @@ target_compile_options(identify_import_fuzz PRIVATE -fsanitize=fuzzer,address,un
 target_link_options(identify_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(identify_import_fuzz PRIVATE pdm_build_flags pdm::identify)
 set_target_properties(identify_import_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+
+# Study importers (MTurk batch results CSV, site export JSON).
+target_compile_options(pdm_study PRIVATE ${PDM_FUZZ_FLAGS})
+add_executable(study_import_fuzz study_import_fuzz.cpp)
+target_compile_options(study_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(study_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(study_import_fuzz PRIVATE pdm_build_flags pdm::study)
+set_target_properties(study_import_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)

@@ -89,7 +89,7 @@ class RowFields {
     auto it = json_->find(name);
     if (it == json_->end() || it->is_null()) return "";
     if (it->is_string()) {
-      auto v = trim(it->get<std::string>());
+      auto v = trim(it->get_ref<const std::string&>());
       return v == "{}" ? std::string() : std::string(v);
     }
     if (it->is_boolean()) return it->get<bool>() ? "1" : "0";
