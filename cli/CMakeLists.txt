@@ -4,6 +4,8 @@ find_package(CLI11 REQUIRED)
 add_executable(pdm
   main.cpp
   # verbs (one file each; keep this list sorted)
+  reproduce.cpp
+  simulate.cpp
   fit.cpp
   model.cpp
   render.cpp
@@ -21,5 +23,6 @@ target_link_libraries(pdm PRIVATE pdm::study)
 target_link_libraries(pdm PRIVATE pdm::renderer pdm::scenarios)
 target_link_libraries(pdm PRIVATE pdm::regression pdm::results pdm::study)
 target_link_libraries(pdm PRIVATE pdm::identify)
+target_link_libraries(pdm PRIVATE pdm::scenarios)
 set_target_properties(pdm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS pdm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

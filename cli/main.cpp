@@ -20,6 +20,8 @@ namespace {
 
 void register_all(CLI::App& app) {
   // Verb registrations (one per verb file), in the order `pdm --help` lists them.
+  register_simulate(app);
+  register_reproduce(app);
   register_stimuli(app);
   register_study(app);
   register_study_site(app);

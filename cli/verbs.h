@@ -22,4 +22,6 @@ void register_model(CLI::App& app);  // model.cpp: `model predict|show`
 void register_render(CLI::App& app);  // render.cpp: `render`
 void register_simulate_raters(CLI::App& app);  // simulate_raters.cpp: `study simulate-raters`
 void register_identify(CLI::App& app);  // identify.cpp: `identify`
+void register_simulate(CLI::App& app);   // simulate.cpp: `simulate`
+void register_reproduce(CLI::App& app);  // reproduce.cpp: `reproduce`
 }  // namespace pdm::cli
