@@ -8,6 +8,7 @@ add_executable(pdm
   simulate.cpp
   fit.cpp
   model.cpp
+  navigate.cpp
   render.cpp
   simulate_raters.cpp
   stimuli.cpp

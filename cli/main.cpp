@@ -26,6 +26,7 @@ void register_all(CLI::App& app) {
   register_study(app);
   register_study_site(app);
   register_vehicle(app);
+  register_navigate(app);
   register_identify(app);
   register_fit(app);
   register_model(app);

@@ -14,6 +14,7 @@ CLI::App& noun(CLI::App& app, const std::string& name, const std::string& descri
 
 // One line per verb file; the list in main.cpp calls them in this order.
 void register_vehicle(CLI::App& app);  // vehicle.cpp: `vehicle`
+void register_navigate(CLI::App& app);  // navigate.cpp: `navigate`
 void register_stimuli(CLI::App& app);  // stimuli.cpp: `stimuli design`
 void register_study(CLI::App& app);    // study.cpp: `study plan|import|labels`
 void register_study_site(CLI::App& app);  // study_site.cpp: `study site`

@@ -1,0 +1,119 @@
+// `pdm navigate SCENARIO`: robots among the scenario's pedestrians, re-estimating the
+// pedestrians' dominance online and taking complementary parameters; social-navigation metrics
+// over seeded runs, and optionally CSV tables and a top-down figure.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "pdm/common/error.h"
+#include "pdm/common/files.h"
+#include "pdm/common/text.h"
+#include "pdm/navigation/crowd.h"
+#include "verbs.h"
+
+namespace pdm::cli {
+namespace {
+
+// Accepts "2", "2s" or "2.5 s".
+double parse_seconds(std::string text, const std::string& option) {
+  std::string_view v = trim(text);
+  if (!v.empty() && v.back() == 's') v.remove_suffix(1);
+  const auto value = parse_double(trim(v));
+  if (!value || *value <= 0.0)
+    throw InputError("", 0, option,
+                     "expected a time in seconds > 0 (e.g. 2 or 2s), got '" + text + "'");
+  return *value;
+}
+
+}  // namespace
+
+void register_navigate(CLI::App& app) {
+  struct Options {
+    std::string scenario;
+    navigation::CrowdSettings settings;
+    std::string update_every = "2s";
+    std::string out_dir;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "navigate",
+      "robots with complementary dominance among a scenario's pedestrians: online dominance "
+      "estimation from noisy tracks, complementary parameters every few seconds, social-navigation "
+      "metrics over seeded runs");
+  cmd->add_option("scenario", opt->scenario,
+                  "scenario file (e.g. scenarios/navigation/robot_crossing.toml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--robots", opt->settings.robots,
+                  "robots: the highlighted agent, then the agents of the group \"robots\"")
+      ->default_val(1);
+  cmd->add_option("--seeds", opt->settings.seeds,
+                  "seeded runs (pedestrian parameters and noise per seed)")
+      ->default_val(100);
+  cmd->add_option("--first-seed", opt->settings.first_seed, "seed of the first run")
+      ->default_val(1);
+  cmd->add_option("--update-every", opt->update_every, "re-estimation and re-planning period")
+      ->default_val("2s");
+  cmd->add_option("--noise", opt->settings.noise_m, "tracking noise sigma, m")->default_val(0.05);
+  cmd->add_option("--window", opt->settings.window_s,
+                  "observation window given to the estimator, s")
+      ->default_val(12.0);
+  cmd->add_option("--smoothing", opt->settings.smoothing,
+                  "d_des smoothing over updates, in [0, 1]: 1 = newest only, 0 = running mean")
+      ->default_val(0.5)
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--distance-scale", opt->settings.weighting.distance_scale_m,
+                  "weight pedestrians by exp(-distance / scale) in d_des (m); 0 = all equal, as in "
+                  "the paper")
+      ->default_val(0.0)
+      ->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--threads", opt->settings.threads,
+                  "runs in parallel (results do not depend on it)")
+      ->default_val(1);
+  cmd->add_option("-o,--out", opt->out_dir,
+                  "write runs.csv, complementarity.csv and figure.svg (first run) to this folder");
+  cmd->callback([opt] {
+    opt->settings.update_every_s = parse_seconds(opt->update_every, "--update-every");
+    const auto summary = navigation::run_crowd(
+        opt->scenario, opt->settings, navigation::identify_estimator(opt->settings.noise_m));
+    const auto f = [](double v, int d) { return format_fixed(v, d); };
+    std::printf("scenario %s: %d runs x %d robot(s), update every %s s, noise %s m\n",
+                summary.scenario.c_str(), summary.runs, summary.robots_per_run,
+                format_double(opt->settings.update_every_s).c_str(),
+                format_double(opt->settings.noise_m).c_str());
+    std::printf("success rate          %s\n", f(summary.success_rate, 3).c_str());
+    std::printf("collision rate        %s   (body overlap: centre distance < 2 x body radius)\n",
+                f(summary.collision_rate, 3).c_str());
+    std::printf("time to goal          %s s median (successful runs)\n",
+                f(summary.time_to_goal_median_s, 2).c_str());
+    std::printf("path length ratio     %s median\n",
+                f(summary.path_length_ratio_median, 3).c_str());
+    std::printf("min distance          %s m smallest, %s m median (centre to centre)\n",
+                f(summary.min_distance_min_m, 3).c_str(),
+                f(summary.min_distance_median_m, 3).c_str());
+    std::printf(
+        "intrusions            %s s intimate (< 0.45 m), %s s personal (< 1.2 m) per run, mean\n",
+        f(summary.intimate_time_mean_s, 3).c_str(), f(summary.personal_time_mean_s, 3).c_str());
+    std::printf(
+        "complementarity       |d_robot - d_des|: %s to the estimated d_des, %s just before each "
+        "re-plan, %s to d_des from the true dominance (worst run %s)\n",
+        f(summary.gap_estimated_mean, 4).c_str(), f(summary.gap_before_update_mean, 4).c_str(),
+        f(summary.gap_true_mean, 4).c_str(), f(summary.gap_true_max, 4).c_str());
+    if (summary.unreachable_updates > 0)
+      std::printf(
+          "note: d_des was out of the robot's reach at %d updates (nearest reachable used)\n",
+          summary.unreachable_updates);
+    if (!opt->out_dir.empty()) {
+      const std::filesystem::path dir = opt->out_dir;
+      ensure_writable_directory(dir);
+      write_file_atomic(dir / "runs.csv", navigation::crowd_runs_csv(summary));
+      write_file_atomic(dir / "complementarity.csv",
+                        navigation::crowd_complementarity_csv(summary));
+      write_file_atomic(dir / "figure.svg", navigation::crowd_figure_svg(
+                                                summary.runs_detail.front(), summary.scenario));
+      std::printf("wrote %s/{runs.csv,complementarity.csv,figure.svg}\n", opt->out_dir.c_str());
+    }
+  });
+}
+
+}  // namespace pdm::cli
