@@ -444,7 +444,8 @@ std::string crowd_figure_svg(const CrowdRun& run, const std::string& title) {
     }
   if (run.frames.empty()) x0 = y0 = 0, x1 = y1 = 1;
   const double pad = 1.0, scale = 40.0;
-  const double w = (x1 - x0 + 2 * pad) * scale, h = (y1 - y0 + 2 * pad) * scale;
+  const double w = (x1 - x0 + 2 * pad) * scale + 60.0,
+               h = (y1 - y0 + 2 * pad) * scale;  // + room for labels
   const auto px = [&](double x) { return format_fixed((x - x0 + pad) * scale, 1); };
   const auto py = [&](double y) { return format_fixed((y1 - y + pad) * scale, 1); };  // y up
   const auto colour = [](double d) {  // blue (submissive) to red (dominant)
