@@ -45,15 +45,17 @@ std::optional<std::uint64_t> json_seed(const nlohmann::json& j) {
   return std::nullopt;
 }
 
-double round_to(double v, double step) {
-  return std::round(v / step) * step;
+// Dividing by an exact integer gives the double nearest to the decimal (1.126, where
+// multiplying by 0.001 would give 1.1260000000000001).
+double round_to_thousandths(double v) {
+  return std::round(v * 1000.0) / 1000.0;
 }
 
 // Maps u in [0, 1) to parameter k's range, rounded as the design documents.
 double parameter_value(size_t k, double u) {
   const auto& info = kMotionParameters[k];
   const double v = info.min + u * (info.max - info.min);
-  const double r = info.integer ? std::round(v) : round_to(v, 0.001);
+  const double r = info.integer ? std::round(v) : round_to_thousandths(v);
   return std::clamp(r, info.min, info.max);
 }
 
