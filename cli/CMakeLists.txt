@@ -12,6 +12,7 @@ add_executable(pdm
   render.cpp
   simulate_raters.cpp
   stimuli.cpp
+  stimuli_build.cpp
   study.cpp
   identify.cpp
   study_site.cpp

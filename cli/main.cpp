@@ -23,6 +23,7 @@ void register_all(CLI::App& app) {
   register_simulate(app);
   register_reproduce(app);
   register_stimuli(app);
+  register_stimuli_build(app);
   register_study(app);
   register_study_site(app);
   register_vehicle(app);

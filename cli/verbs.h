@@ -16,6 +16,7 @@ CLI::App& noun(CLI::App& app, const std::string& name, const std::string& descri
 void register_vehicle(CLI::App& app);  // vehicle.cpp: `vehicle`
 void register_navigate(CLI::App& app);  // navigate.cpp: `navigate`
 void register_stimuli(CLI::App& app);  // stimuli.cpp: `stimuli design`
+void register_stimuli_build(CLI::App& app);  // stimuli_build.cpp: `stimuli build|merge|analyse`
 void register_study(CLI::App& app);    // study.cpp: `study plan|import|labels`
 void register_study_site(CLI::App& app);  // study_site.cpp: `study site`
 void register_fit(CLI::App& app);    // fit.cpp: `fit`

@@ -1,0 +1,160 @@
+// `pdm stimuli build SET`, `pdm stimuli merge SET`, `pdm stimuli analyse SET`: render every entry
+// of a stimulus manifest (resumable, parallel, shardable), merge shards into the final manifest,
+// and write the exit-time and trajectory analyses (docs/stimuli.md).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pdm/common/error.h"
+#include "pdm/common/text.h"
+#include "pdm/results/stimulus_analysis.h"
+#include "pdm/results/stimulus_build.h"
+#include "verbs.h"
+
+namespace pdm::cli {
+namespace {
+
+struct BuildArgs {
+  std::string set;
+  int jobs = 0;
+  std::string shard;
+  std::string size = "960x540";
+  int crf = 20;
+  std::string preset = "veryfast";
+  bool frames = false;
+  bool no_aa = false;
+  bool quick = false;
+  std::string character;
+  std::string scenario_dir;
+  std::vector<std::string> sets;
+};
+
+std::pair<int, int> parse_pair(const std::string& text, char sep, const std::string& field,
+                               const std::string& expected) {
+  const auto at = text.find(sep);
+  const auto a = at == std::string::npos ? std::nullopt : parse_int(text.substr(0, at));
+  const auto b = at == std::string::npos ? std::nullopt : parse_int(text.substr(at + 1));
+  if (!a || !b || *a <= 0 || *b <= 0 || *a > 100000 || *b > 100000)
+    throw InputError("", 0, field, "expected " + expected + ", got '" + text + "'");
+  return {static_cast<int>(*a), static_cast<int>(*b)};
+}
+
+results::StimulusBuildOptions options_from(const BuildArgs& a) {
+  results::StimulusBuildOptions o;
+  o.set_dir = a.set;
+  o.jobs = a.jobs;
+  if (!a.shard.empty()) {
+    std::tie(o.shard_index, o.shard_count) = parse_pair(a.shard, '/', "--shard", "K/N, e.g. 1/4");
+    if (o.shard_index > o.shard_count)
+      throw InputError("", 0, "--shard", "K must be at most N, got '" + a.shard + "'");
+  }
+  auto [w, h] = parse_pair(a.quick ? std::string("480x270") : a.size, 'x', "--size",
+                           "WIDTHxHEIGHT with even sizes, e.g. 960x540");
+  if (w % 2 != 0 || h % 2 != 0 || w > 8192 || h > 8192)
+    throw InputError("", 0, "--size", "expected even sizes up to 8192, got '" + a.size + "'");
+  o.settings.width = w;
+  o.settings.height = h;
+  o.settings.msaa_samples = (a.no_aa || a.quick) ? 1 : 4;
+  o.settings.crf = a.crf;
+  o.settings.preset = a.preset;
+  o.settings.character = a.character;
+  o.frames = a.frames;
+  o.overrides = a.sets;
+  if (!a.scenario_dir.empty()) o.scenario_dir = a.scenario_dir;
+  return o;
+}
+
+void print_analysis(const results::StimulusAnalysis& an) {
+  if (an.exit_ratio)
+    std::printf(
+        "narrow exit: most dominant %s exits in %.2f x the time of most submissive %s "
+        "(%.0f %% sooner; paper: 54 %%)\n",
+        an.most_dominant_id.c_str(), *an.exit_ratio, an.most_submissive_id.c_str(),
+        100.0 * (1.0 - *an.exit_ratio));
+  else if (!an.exit_times.empty())
+    std::printf("narrow exit: no exit-time ratio (an extreme variant did not exit)\n");
+  for (const auto& f : an.files)
+    std::printf("wrote %s\n", f.c_str());
+}
+
+void run_build(const BuildArgs& a) {
+  const auto o = options_from(a);
+  const auto s = results::build_stimuli(o);
+  std::printf("stimuli build %d/%d: %zu entries, %zu built, %zu already done (%.1f s)\n",
+              o.shard_index, o.shard_count, s.entries, s.built, s.skipped, s.wall_s);
+  if (s.reference_render_s > 0)
+    std::printf("reference halves: render %.1f fps (%ld frames), encode %.1f fps (%ld frames)\n",
+                s.reference_frames / s.reference_render_s, s.reference_frames,
+                s.reference_encode_s > 0 ? s.reference_encoded_frames / s.reference_encode_s : 0.0,
+                s.reference_encoded_frames);
+  if (s.analysis) print_analysis(*s.analysis);
+  if (s.merged)
+    std::printf("wrote %s/manifest.json and manifest.csv, analyses in %s/analysis/\n",
+                a.set.c_str(), a.set.c_str());
+  else
+    std::printf("recorded in %s; run `pdm stimuli merge %s` when every shard is built\n",
+                s.shard_file.c_str(), a.set.c_str());
+}
+
+}  // namespace
+
+void register_stimuli_build(CLI::App& app) {
+  CLI::App& stimuli =
+      noun(app, "stimuli", "stimulus sets: design the videos' parameters, build them");
+  auto args = std::make_shared<BuildArgs>();
+  auto* cmd = stimuli.add_subcommand(
+      "build", "simulate and render every manifest entry (resumable, parallel, shardable)");
+  cmd->add_option("set", args->set, "set folder holding manifest.json")->required();
+  cmd->add_option("--jobs,-j", args->jobs, "videos rendered at once (0 = number of cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 64));
+  cmd->add_option("--shard", args->shard,
+                  "build only entries with index % N == K-1 (K/N, 1-based); then `stimuli merge`");
+  cmd->add_option("--size", args->size, "size of each half, WIDTHxHEIGHT (even numbers)")
+      ->capture_default_str();
+  cmd->add_option("--crf", args->crf, "x264 constant rate factor")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 51));
+  cmd->add_option("--preset", args->preset, "x264 preset")->capture_default_str();
+  cmd->add_flag("--frames", args->frames, "also write every frame as PNG under SET/frames/<id>/");
+  cmd->add_flag("--no-aa", args->no_aa, "turn off 4x multisample anti-aliasing");
+  cmd->add_flag("--quick", args->quick, "preview quality: 480x270 per half, no anti-aliasing");
+  cmd->add_option("--character", args->character,
+                  "character model (glTF/GLB/FBX); default: the project's own");
+  cmd->add_option("--scenario-dir", args->scenario_dir,
+                  "read <scenario>.toml from here instead of the built-in study scenarios");
+  cmd->add_option("--set", args->sets,
+                  "scenario override for every entry, e.g. duration=5 (repeatable; recorded)");
+  cmd->callback([args] { run_build(*args); });
+
+  auto merge_set = std::make_shared<std::string>();
+  auto* merge = stimuli.add_subcommand(
+      "merge", "verify every entry's video hash from the shard records; write the manifest");
+  merge->add_option("set", *merge_set, "set folder holding manifest.json and shards/")->required();
+  merge->callback([merge_set] {
+    const auto s = results::merge_stimuli(*merge_set);
+    std::printf("merged %zu entries from %zu shard files into %s/manifest.json\n", s.entries,
+                s.shard_files, merge_set->c_str());
+  });
+
+  struct AnalyseArgs {
+    std::string set;
+    std::string scenario_dir;
+  };
+  auto an = std::make_shared<AnalyseArgs>();
+  auto* analyse = stimuli.add_subcommand(
+      "analyse", "narrow-exit times vs PDM dominance, trajectory figures (SET/analysis/)");
+  analyse->add_option("set", an->set, "set folder holding manifest.json")->required();
+  analyse->add_option("--scenario-dir", an->scenario_dir,
+                      "read <scenario>.toml from here instead of the built-in study scenarios");
+  analyse->callback([an] {
+    results::AnalysisOptions o;
+    if (!an->scenario_dir.empty()) o.scenario_dir = an->scenario_dir;
+    print_analysis(results::analyse_stimuli(an->set, o));
+  });
+}
+
+}  // namespace pdm::cli

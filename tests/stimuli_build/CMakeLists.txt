@@ -1,0 +1,4 @@
+pdm_add_test(stimuli_build
+  SOURCES build_test.cpp
+  DEPS pdm::results pdm::study pdm::scenarios pdm::renderer
+  TIMEOUT 300)
