@@ -4,17 +4,17 @@ find_package(CLI11 REQUIRED)
 add_executable(pdm
   main.cpp
   # verbs (one file each; keep this list sorted)
-  reproduce.cpp
-  simulate.cpp
   fit.cpp
+  identify.cpp
   model.cpp
   navigate.cpp
   render.cpp
+  reproduce.cpp
+  simulate.cpp
   simulate_raters.cpp
   stimuli.cpp
   stimuli_build.cpp
   study.cpp
-  identify.cpp
   study_site.cpp
   vehicle.cpp
 )

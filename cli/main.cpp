@@ -19,20 +19,21 @@ CLI::App& noun(CLI::App& app, const std::string& name, const std::string& descri
 namespace {
 
 void register_all(CLI::App& app) {
-  // Verb registrations (one per verb file), in the order `pdm --help` lists them.
-  register_simulate(app);
+  // Verb registrations (one per verb file), in pipeline order: simulate, stimuli, study, model,
+  // runtime. `pdm --help` lists them in this order.
   register_reproduce(app);
+  register_simulate(app);
   register_stimuli(app);
   register_stimuli_build(app);
+  register_render(app);
   register_study(app);
   register_study_site(app);
-  register_vehicle(app);
-  register_navigate(app);
-  register_identify(app);
+  register_simulate_raters(app);
   register_fit(app);
   register_model(app);
-  register_render(app);
-  register_simulate_raters(app);
+  register_identify(app);
+  register_navigate(app);
+  register_vehicle(app);
 }
 
 }  // namespace
