@@ -3,16 +3,19 @@
 #include "pdm/regression/fit.h"
 
 #include <cstdio>
+#include <filesystem>
 
+#include "pdm/common/error.h"
 #include "pdm/common/text.h"
 #include "pdm/results/fit_report.h"
+#include "pdm/study/labels.h"
 #include "verbs.h"
 
 namespace pdm::cli {
 
 void register_fit(CLI::App& app) {
   struct Options {
-    std::string labels, ratings, form = "no_intercept", out;
+    std::string labels, ratings, db, form = "no_intercept", out;
     double lambda = 0;
     bool per_scenario = false;
     int bootstrap = 1000;
@@ -21,7 +24,12 @@ void register_fit(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
       "fit", "fit the PDM (d = D . x) to per-video labels; LOOCV, bootstrap, model.json, report");
-  cmd->add_option("--labels", o->labels, "labels CSV (pdm study labels)")->required();
+  auto* labels = cmd->add_option("--labels", o->labels, "labels CSV (pdm study labels)");
+  auto* db = cmd->add_option("--db", o->db,
+                             "study database (pdm study import): labels and ratings are computed "
+                             "from it and written beside the report as labels.csv, ratings.csv");
+  labels->excludes(db);
+  db->excludes(labels);
   cmd->add_option("--ratings", o->ratings,
                   "long ratings CSV participant,video,item,value (enables the rater bootstrap "
                   "and the rater/video error split)");
@@ -36,7 +44,21 @@ void register_fit(CLI::App& app) {
       ->required();
   cmd->callback([o] {
     results::FitJob job;
-    job.labels_path = o->labels;
+    if (o->db.empty() && o->labels.empty())
+      throw InputError("", 0, "pdm fit", "give --labels FILE or --db study.db");
+    if (!o->db.empty()) {
+      // The labels come from the study database, as `pdm study labels` computes them; writing
+      // them beside the report keeps the fit reproducible from files alone.
+      study::LabelOptions label_options;
+      label_options.db = o->db;
+      label_options.labels_csv = std::filesystem::path(o->out) / "labels.csv";
+      label_options.ratings_csv = std::filesystem::path(o->out) / "ratings.csv";
+      study::make_labels(label_options);
+      job.labels_path = label_options.labels_csv->string();
+      job.ratings_path = label_options.ratings_csv->string();
+    } else {
+      job.labels_path = o->labels;
+    }
     if (!o->ratings.empty()) job.ratings_path = o->ratings;
     job.options.form = regression::parse_form(o->form);
     job.options.lambda = o->lambda;

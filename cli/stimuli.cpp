@@ -5,6 +5,7 @@
 
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
+#include "pdm/scenarios/study.h"
 #include "pdm/study/design.h"
 #include "verbs.h"
 
@@ -16,7 +17,7 @@ struct DesignArgs {
   std::uint64_t seed = 1;
   std::string sampler = "uniform";
   std::string scenarios = "pass_through,corridor,standing_group,narrow_exit";
-  std::string scenario_dir = "scenarios";
+  std::string scenario_dir;  ///< empty: the study scenarios embedded in pdm
   std::string out;
 };
 
@@ -34,14 +35,25 @@ std::filesystem::path scenario_file(const std::string& dir, std::string_view nam
                        " (use --scenario-dir or give a path)");
 }
 
+// Without --scenario-dir a study scenario's name means the copy embedded in the binary, so the
+// verb works from any folder (the same bytes as scenarios/<name>.toml, hence the same SHA-256).
+study::ScenarioSource scenario_source(const std::string& dir, std::string_view name) {
+  const bool is_path =
+      name.find('/') != std::string_view::npos || std::filesystem::path(name).has_extension();
+  if (dir.empty() && !is_path) {
+    const scenarios::Scenario s = scenarios::load_study_scenario(name);
+    return {std::string(name), s.sha256, s.crowd_seed};
+  }
+  return study::load_scenario_source(scenario_file(dir.empty() ? "." : dir, name));
+}
+
 void run_design(const DesignArgs& a) {
   study::DesignOptions o;
   o.per_scenario = a.per_scenario;
   o.seed = a.seed;
   o.sampler = a.sampler == "lhs" ? study::Sampler::latin_hypercube : study::Sampler::uniform;
   for (auto name : split(a.scenarios, ','))
-    if (!trim(name).empty())
-      o.scenarios.push_back(study::load_scenario_source(scenario_file(a.scenario_dir, trim(name))));
+    if (!trim(name).empty()) o.scenarios.push_back(scenario_source(a.scenario_dir, trim(name)));
   const study::Manifest m = study::design_stimuli(o);
   study::write_manifest(a.out, m);
   std::printf(
@@ -70,8 +82,9 @@ void register_stimuli(CLI::App& app) {
       ->check(CLI::IsMember({"uniform", "lhs"}));
   cmd->add_option("--scenarios", args->scenarios, "comma-separated scenario names or files")
       ->capture_default_str();
-  cmd->add_option("--scenario-dir", args->scenario_dir, "folder holding <name>.toml scenario files")
-      ->capture_default_str();
+  cmd->add_option("--scenario-dir", args->scenario_dir,
+                  "folder holding <name>.toml scenario files (default: the study scenarios "
+                  "embedded in pdm)");
   cmd->add_option("-o,--out", args->out, "output set folder (manifest.json, manifest.csv)")
       ->required();
   cmd->callback([args] { run_design(*args); });
