@@ -1,5 +1,5 @@
 // The synthetic panel written as an MTurk batch results CSV (docs/formats.md "MTurk answers";
-// /work/shared/notes/study-formats.md §2 for the fixed columns and cell formats).
+// ../shared/notes/study-formats.md §2 for the fixed columns and cell formats).
 #include <algorithm>
 #include <cstdio>
 #include <map>

@@ -1,7 +1,7 @@
 #pragma once
 // MTurk batch results CSV: the reader (as downloaded, and after spreadsheet re-saves) and a
 // writer that produces the file the way MTurk does. Columns and answer fields:
-// docs/formats.md "MTurk answers"; quirks: /work/shared/notes/study-formats.md §2.
+// docs/formats.md "MTurk answers"; quirks: ../shared/notes/study-formats.md §2.
 #include <cstdint>
 #include <filesystem>
 #include <span>

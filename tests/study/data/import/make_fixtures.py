@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the hand-made import fixtures byte by byte (kept for provenance; the .csv/.json files
 beside it are the committed fixtures). Each file carries the quirks of
-/work/shared/notes/study-formats.md §2 listed in its comment below. Run from this folder."""
+../shared/notes/study-formats.md §2 listed in its comment below. Run from this folder."""
 
 FIXED = ["HITId", "HITTypeId", "Title", "Description", "Keywords", "Reward", "CreationTime",
          "MaxAssignments", "RequesterAnnotation", "AssignmentDurationInSeconds",
