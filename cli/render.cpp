@@ -12,6 +12,7 @@
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
 #include "pdm/renderer/video.h"
+#include "pdm/results/stimulus_build.h"
 #include "pdm/scenarios/run.h"
 #include "pdm/scenarios/scenario.h"
 #include "verbs.h"
@@ -30,47 +31,6 @@ struct RenderArgs {
   std::string preset = "veryfast";
   std::string out;
 };
-
-renderer::AgentRole to_render_role(scenarios::Role role) {
-  switch (role) {
-    case scenarios::Role::standing:
-      return renderer::AgentRole::standing;
-    case scenarios::Role::highlighted:
-      return renderer::AgentRole::highlighted;
-    case scenarios::Role::crowd:
-      break;
-  }
-  return renderer::AgentRole::crowd;
-}
-
-// What the renderer needs from a scenario: walls, camera, ground around everything, roles.
-renderer::RenderScene render_scene(const scenarios::Scenario& s) {
-  renderer::RenderScene scene;
-  sim::Vec2 lo{1e9F, 1e9F}, hi{-1e9F, -1e9F};
-  auto extend = [&](sim::Vec2 p) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
-  };
-  for (const auto& o : s.obstacles) {
-    scene.walls.push_back(o.vertices);
-    for (auto p : o.vertices)
-      extend(p);
-  }
-  for (std::size_t i = 0; i < s.agents.size(); ++i) {
-    extend(s.agents[i].start);
-    if (s.agents[i].goal) extend(*s.agents[i].goal);
-    scene.agents.push_back({to_render_role(s.agents[i].role), static_cast<int>(i), {}});
-  }
-  constexpr float kMarginM = 12.0F;  // ground reaches past the action towards the horizon
-  scene.ground_min_m = {lo.x - kMarginM, lo.y - kMarginM};
-  scene.ground_max_m = {hi.x + kMarginM, hi.y + kMarginM};
-  for (int k = 0; k < 3; ++k) {
-    scene.camera.eye_m[k] = static_cast<float>(s.camera.eye_m[k]);
-    scene.camera.target_m[k] = static_cast<float>(s.camera.target_m[k]);
-  }
-  scene.camera.vertical_fov_deg = static_cast<float>(s.camera.vertical_fov_deg);
-  return scene;
-}
 
 renderer::RenderSettings settings_from(const RenderArgs& a) {
   renderer::RenderSettings s;
@@ -102,12 +62,13 @@ void run_render(const RenderArgs& a) {
   const auto reference_run = scenarios::run_scenario(reference);
   const auto question_run = scenarios::run_scenario(question);
   const auto reference_frames = renderer::render_sequence(
-      render_scene(reference), reference_run.trajectory, settings, &character);
+      results::render_scene_for(reference), reference_run.trajectory, settings, &character);
   renderer::StimulusOptions options;
   options.character = &character;
   if (!a.frames_dir.empty()) options.frames_dir = a.frames_dir;
-  const auto summary = renderer::render_stimulus(render_scene(question), question_run.trajectory,
-                                                 reference_frames, settings, a.out, options);
+  const auto summary =
+      renderer::render_stimulus(results::render_scene_for(question), question_run.trajectory,
+                                reference_frames, settings, a.out, options);
   std::printf("rendered %s: %zu frames (%.2f s) at %dx%d, reference left, question right\n",
               a.out.c_str(), summary.frame_count, summary.duration_s, summary.width,
               summary.height);

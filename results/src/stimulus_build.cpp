@@ -50,8 +50,9 @@ renderer::AgentRole to_render_role(scenarios::Role role) {
   return renderer::AgentRole::crowd;
 }
 
-// Walls, camera, roles, and ground reaching past the action towards the horizon.
-renderer::RenderScene render_scene(const scenarios::Scenario& s) {
+}  // namespace
+
+renderer::RenderScene render_scene_for(const scenarios::Scenario& s) {
   renderer::RenderScene scene;
   sim::Vec2 lo{1e9F, 1e9F}, hi{-1e9F, -1e9F};
   auto extend = [&](sim::Vec2 p) {
@@ -78,6 +79,8 @@ renderer::RenderScene render_scene(const scenarios::Scenario& s) {
   scene.camera.vertical_fov_deg = static_cast<float>(s.camera.vertical_fov_deg);
   return scene;
 }
+
+namespace {
 
 std::string shard_name(int k, int n) {
   return std::to_string(k) + "-of-" + std::to_string(n);
@@ -293,7 +296,7 @@ StimulusBuildSummary build_stimuli(const StimulusBuildOptions& o) {
     const auto ref_run = scenarios::run_scenario(ref_scenario);
     const auto ref_t0 = Clock::now();
     const renderer::FrameSequence reference = renderer::render_sequence(
-        render_scene(ref_scenario), ref_run.trajectory, o.settings, &character);
+        render_scene_for(ref_scenario), ref_run.trajectory, o.settings, &character);
     summary.reference_render_s += seconds_since(ref_t0);
     summary.reference_frames += static_cast<long>(reference.size());
     summary.frames_rendered += static_cast<long>(reference.size());
@@ -333,8 +336,8 @@ StimulusBuildSummary build_stimuli(const StimulusBuildOptions& o) {
           fs::create_directories(frames_dir);
           so.frames_dir = frames_dir;
         }
-        const auto s = renderer::render_stimulus(render_scene(scenario), run.trajectory, reference,
-                                                 o.settings, set / e->video, so);
+        const auto s = renderer::render_stimulus(render_scene_for(scenario), run.trajectory,
+                                                 reference, o.settings, set / e->video, so);
         {
           std::lock_guard lock(summary_mutex);
           summary.frames_rendered += static_cast<long>(s.frame_count);

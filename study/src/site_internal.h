@@ -3,6 +3,7 @@
 #include <string>
 #include <string_view>
 
+#include "pdm/common/text.h"
 #include "pdm/study/plan.h"
 
 namespace pdm::study::site_detail {
@@ -11,10 +12,8 @@ namespace pdm::study::site_detail {
 inline constexpr std::string_view kPlaceholderSiteUrl =
     "https://study.example.org/pdmkit-study/index.html";
 
-/// Escapes &, <, >, " and ' for HTML text and attribute values.
-std::string escape_html(std::string_view text);
-/// Escapes &, <, > and " for XML character data.
-std::string escape_xml(std::string_view text);
+/// HTML/XML escaping is common's (pdm/common/text.h).
+using pdm::escape_html;
 /// JSON string literal (with quotes) that is also safe inside an HTML <script> element.
 std::string script_safe_json_string(std::string_view text);
 

@@ -8,56 +8,6 @@
 
 namespace pdm::study::site_detail {
 
-std::string escape_html(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-std::string escape_xml(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string batch_input_csv(const Plan& plan) {
   std::string out = "slot,scenario,videos\n";
   for (const auto& s : plan.slots) {
@@ -165,7 +115,7 @@ std::string external_question_xml(std::string_view site_url) {
      results CSV; use mturk/layout.html for a requester-website batch. -->
 <ExternalQuestion xmlns="http://mechanicalturk.amazonaws.com/AWSMechanicalTurkDataSchemas/2006-07-14/ExternalQuestion.xsd">
   <ExternalURL>)";
-  out += escape_xml(with_query(site_url, "mode=mturk&slot=1"));
+  out += escape_html(with_query(site_url, "mode=mturk&slot=1"));
   out += R"(</ExternalURL>
   <FrameHeight>0</FrameHeight>
 </ExternalQuestion>

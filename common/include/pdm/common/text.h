@@ -18,6 +18,9 @@ std::string format_fixed(double value, int decimals);
 std::optional<double> parse_double(std::string_view text);
 std::optional<long long> parse_int(std::string_view text);
 
+/// Escapes & < > " and ' for HTML text and attribute values (also valid XML).
+std::string escape_html(std::string_view text);
+
 std::string_view trim(std::string_view text);
 std::vector<std::string_view> split(std::string_view text, char delimiter);
 /// Splits on runs of spaces/tabs (whitespace-separated text formats).

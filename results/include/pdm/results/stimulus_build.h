@@ -15,6 +15,10 @@
 
 namespace pdm::results {
 
+/// What the renderer needs from a scenario: walls, camera, agent roles, and ground reaching past
+/// the action towards the horizon.
+renderer::RenderScene render_scene_for(const scenarios::Scenario& scenario);
+
 struct StimulusBuildOptions {
   std::filesystem::path set_dir;       ///< holds manifest.json; outputs go beside it
   renderer::RenderSettings settings;   ///< size of each half, MSAA, crf, preset, character
