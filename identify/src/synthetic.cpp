@@ -9,6 +9,8 @@
 namespace pdm::identify {
 namespace {
 
+constexpr float kInteractingMps = 0.1F;  // velocity change that counts as avoiding someone
+
 // Uniform [0, 1) and standard normal draws from raw 64-bit integers (portable across libraries).
 struct Draws {
   std::mt19937_64 engine;
@@ -71,6 +73,7 @@ SyntheticCrowd simulate_synthetic_crowd(const SyntheticCrowdSettings& s) {
   TrackSet& set = crowd.tracks;
   set.source = "synthetic";
   set.tracks.resize(static_cast<std::size_t>(s.agents));
+  crowd.interaction_s.assign(static_cast<std::size_t>(s.agents), 0.0);
   for (int i = 0; i < s.agents; ++i)
     set.tracks[static_cast<std::size_t>(i)].id = i;
   for (long step = 0; step <= steps; ++step) {
@@ -84,7 +87,17 @@ SyntheticCrowd simulate_synthetic_crowd(const SyntheticCrowdSettings& s) {
             {f, q.x + s.noise_m * draws.normal(), q.y + s.noise_m * draws.normal()});
       }
     }
-    if (step < steps) world.step();
+    if (step < steps) {
+      world.step();
+      for (int i = 0; i < s.agents; ++i) {
+        const sim::AgentId id{static_cast<std::uint32_t>(i)};
+        sim::Vec2 pref = world.pref_velocity(id);
+        if (sim::abs_sq(pref) > s.max_speed_mps * s.max_speed_mps)
+          pref = sim::normalize(pref) * s.max_speed_mps;
+        if (sim::abs_sq(world.velocity(id) - pref) > kInteractingMps * kInteractingMps)
+          crowd.interaction_s[static_cast<std::size_t>(i)] += s.sim_dt_s;
+      }
+    }
   }
   set.nominal_dt_s = s.sim_dt_s * s.record_every;
   return crowd;

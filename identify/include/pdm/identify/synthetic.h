@@ -25,6 +25,9 @@ struct SyntheticCrowdSettings {
 struct SyntheticCrowd {
   TrackSet tracks;                      ///< noisy, subsampled; track id = agent index
   std::vector<MotionParameters> truth;  ///< per agent (= per track), in the study box
+  /// Per agent: simulated time (s) during which its ORCA velocity differed from its (speed-capped)
+  /// preferred velocity by more than 0.1 m/s, i.e. it was avoiding someone.
+  std::vector<double> interaction_s;
 };
 
 /// Parameters drawn uniformly from the study box (Max Neighbors rounded); deterministic per seed.
