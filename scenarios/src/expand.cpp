@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "geometry.h"
+#include "hash.h"
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
 #include "pdm/scenarios/scenario.h"
@@ -12,20 +13,7 @@
 namespace pdm::scenarios {
 namespace {
 
-/// SplitMix64 finaliser: a counter-based generator, so a draw depends only on
-/// (seed, group, agent, draw) and never on the order in which draws are made.
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-/// Uniform in [0, 1) from the top 53 bits of the hash.
-double uniform01(std::uint64_t seed, std::uint64_t group, std::uint64_t agent, std::uint64_t draw) {
-  const std::uint64_t h = mix(mix(mix(mix(seed) ^ group) ^ agent) ^ draw);
-  return static_cast<double>(h >> 11) * 0x1.0p-53;
-}
+using detail::uniform01;
 
 class Draws {
  public:
@@ -187,8 +175,11 @@ void check_positions(const Scenario& s, const std::vector<std::size_t>& group_of
         fail_group(s, group_of[i],
                    "agent " + std::to_string(member_of[i]) + " has its goal inside obstacle \"" +
                        o.name + "\"");
-      for (const sim::Vec2 w : a.waypoints)
-        if (detail::point_in_polygon(detail::to_point(w), o.vertices))
+      // A segment (a doorway) may end on the walls it spans; its midpoint must be free.
+      for (const Waypoint& w : a.waypoints)
+        if (detail::point_in_polygon({0.5 * (static_cast<double>(w.from.x) + w.to.x),
+                                      0.5 * (static_cast<double>(w.from.y) + w.to.y)},
+                                     o.vertices))
           fail_group(s, group_of[i],
                      "agent " + std::to_string(member_of[i]) +
                          " has a waypoint inside obstacle \"" + o.name + "\"");

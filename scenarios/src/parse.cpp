@@ -332,15 +332,28 @@ std::vector<Obstacle> read_obstacles(const Reader& root) {
   return obstacles;
 }
 
-std::vector<sim::Vec2> read_waypoints(const Reader& r) {
-  std::vector<sim::Vec2> out;
+/// Each element is a point [x, y] or a segment { from = [x, y], to = [x, y] } (a doorway).
+std::vector<Waypoint> read_waypoints(const Reader& r) {
+  std::vector<Waypoint> out;
   const toml::array* array = r.optional_array("waypoints");
   if (array == nullptr) return out;
   if (array->size() > kMaxVertices)
     r.fail(r.find("waypoints"), "waypoints",
            "at most " + std::to_string(kMaxVertices) + " waypoints");
-  for (const auto& p : *array)
-    out.push_back(r.vec2_of(p, "waypoints"));
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const toml::node& node = *array->get(i);
+    if (!node.is_table()) {
+      const sim::Vec2 p = r.vec2_of(node, "waypoints");
+      out.push_back({p, p});
+      continue;
+    }
+    const Reader w = r.child(node, "waypoints", r.key_path("waypoints[" + std::to_string(i) + "]"));
+    w.only_keys({"from", "to"});
+    const Waypoint segment{w.vec2("from"), w.vec2("to")};
+    if (!segment.is_segment())
+      w.fail(w.find("to"), "to", "segment end points coincide (write a point as [x, y])");
+    out.push_back(segment);
+  }
   return out;
 }
 
@@ -491,12 +504,17 @@ GroupSpec read_group(const Reader& r) {
 
 void read_simulation(const Reader& r, Scenario& s) {
   r.only_keys({"time_step_s", "duration_limit_s", "arrival_grace_s", "goal_tolerance_m",
-               "waypoint_tolerance_m", "crowd_seed", "physics", "body_radius_m"});
+               "waypoint_tolerance_m", "pref_velocity_noise_mps", "crowd_seed", "physics",
+               "body_radius_m"});
   s.time_step_s = static_cast<float>(r.number("time_step_s", {0.0, 10.0, true}));
   s.duration_limit_s = r.number("duration_limit_s", {0.0, 1.0e5, true});
   s.arrival_grace_s = r.optional_number("arrival_grace_s", {0.0, 1000.0}).value_or(1.0);
   s.goal_tolerance_m =
       static_cast<float>(r.optional_number("goal_tolerance_m", {0.0, 100.0, true}).value_or(0.3));
+  s.waypoint_tolerance_m = static_cast<float>(
+      r.optional_number("waypoint_tolerance_m", {0.0, 100.0, true}).value_or(1.0));
+  s.pref_velocity_noise_mps =
+      static_cast<float>(r.optional_number("pref_velocity_noise_mps", {0.0, 1.0}).value_or(0.0));
   s.crowd_seed =
       static_cast<std::uint64_t>(r.integer("crowd_seed", 0, std::numeric_limits<long long>::max()));
   s.physics = static_cast<PhysicsMode>(r.choice("physics", {"none", "box2d"}));

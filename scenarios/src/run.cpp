@@ -7,9 +7,11 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 
 #include "geometry.h"
+#include "hash.h"
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
 #include "pdm/sim/physics.h"
@@ -164,7 +166,7 @@ sim::World build_world(const Scenario& s, int threads) {
     try {
       const sim::AgentId id = world.add_agent(a.start, a.settings);
       if (a.goal)
-        world.set_goal(id, a.waypoints.empty() ? *a.goal : a.waypoints.front());
+        world.set_goal(id, a.waypoints.empty() ? *a.goal : a.waypoints.front().from);
       else
         world.set_pref_velocity(id, {});  // standing: zero preferred velocity, still yields
     } catch (const std::invalid_argument& e) {
@@ -177,28 +179,102 @@ sim::World build_world(const Scenario& s, int threads) {
   return world;
 }
 
-/// Moves agents on from waypoint to waypoint (then to the goal) between steps, in agent order.
+/// Nearest point to p of the segment shrunk at both ends by `shrink_m` (its midpoint when the
+/// segment is shorter than 2 * shrink_m), in double.
+Point nearest_on_shrunk_segment(Point p, Point a, Point b, double shrink_m) {
+  const double dx = b.x - a.x;
+  const double dy = b.y - a.y;
+  const double length = std::hypot(dx, dy);
+  if (length <= 2.0 * shrink_m) return {0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+  const double f = shrink_m / length;
+  const Point a2{a.x + f * dx, a.y + f * dy};
+  const double ux = (1.0 - 2.0 * f) * dx;
+  const double uy = (1.0 - 2.0 * f) * dy;
+  const double t =
+      std::clamp(((p.x - a2.x) * ux + (p.y - a2.y) * uy) / (ux * ux + uy * uy), 0.0, 1.0);
+  return {a2.x + t * ux, a2.y + t * uy};
+}
+
+/// Sets preferred velocities between steps and moves agents on from waypoint to waypoint (then
+/// to the goal), in agent order. Point waypoints and goals are left to the World (RVO2's rule,
+/// goal - p shortened to the preferred speed) unless the scenario adds noise; segment waypoints
+/// and noise set the preferred velocity directly.
 class Router {
  public:
-  explicit Router(const Scenario& s) : s_(s), next_(s.agents.size(), 0) {}
+  Router(const Scenario& s, const sim::World& world)
+      : s_(s), next_(s.agents.size(), 0), previous_(positions(world)) {}
+
   void update(sim::World& world) {
-    const double tolerance = s_.waypoint_tolerance_m;
+    const std::int64_t step = world.step_count();
     for (std::uint32_t i = 0; i < next_.size(); ++i) {
       const ScenarioAgent& a = s_.agents[i];
-      if (next_[i] >= a.waypoints.size()) continue;
-      const sim::Vec2 p = world.position(sim::AgentId{i});
-      const sim::Vec2 w = a.waypoints[next_[i]];
-      if (std::hypot(static_cast<double>(p.x) - w.x, static_cast<double>(p.y) - w.y) > tolerance)
+      if (!a.goal) continue;  // standing agents keep their zero preferred velocity
+      const sim::AgentId id{i};
+      const sim::Vec2 p = world.position(id);
+      const bool moved_on = advance(i, to_point(p));
+      previous_[i] = to_point(p);
+      const bool on_segment = next_[i] < a.waypoints.size() && a.waypoints[next_[i]].is_segment();
+      if (!on_segment && s_.pref_velocity_noise_mps <= 0.0F) {
+        if (moved_on)
+          world.set_goal(id, next_[i] < a.waypoints.size() ? a.waypoints[next_[i]].from : *a.goal);
         continue;
-      ++next_[i];
-      world.set_goal(sim::AgentId{i},
-                     next_[i] < a.waypoints.size() ? a.waypoints[next_[i]] : *a.goal);
+      }
+      world.clear_goal(id);
+      world.set_pref_velocity(id, preferred_velocity(a, p, next_[i]) + noise(i, step));
     }
   }
 
  private:
+  /// Passes at most one waypoint per step; true when it did.
+  bool advance(std::uint32_t i, Point p) {
+    const ScenarioAgent& a = s_.agents[i];
+    if (next_[i] >= a.waypoints.size()) return false;
+    const Waypoint& w = a.waypoints[next_[i]];
+    bool passed = false;
+    if (w.is_segment()) {
+      passed = crossing_fraction(previous_[i], p, to_point(w.from), to_point(w.to)).has_value();
+    } else {
+      passed = std::hypot(p.x - w.from.x, p.y - w.from.y) <= s_.waypoint_tolerance_m;
+    }
+    if (passed) ++next_[i];
+    return passed;
+  }
+
+  sim::Vec2 preferred_velocity(const ScenarioAgent& a, sim::Vec2 p, std::size_t next) const {
+    const float speed = a.settings.pref_speed_mps;
+    if (next < a.waypoints.size() && a.waypoints[next].is_segment()) {
+      const Waypoint& w = a.waypoints[next];
+      const double wall_radius = a.settings.obstacle_radius_m.value_or(a.settings.radius_m);
+      const Point q =
+          nearest_on_shrunk_segment(to_point(p), to_point(w.from), to_point(w.to), wall_radius);
+      const double dx = q.x - p.x;
+      const double dy = q.y - p.y;
+      const double d = std::hypot(dx, dy);
+      // Exactly on the segment (crossed during the next step): head for what comes after it.
+      if (d < 1e-6) return preferred_velocity(a, p, next + 1);
+      return sim::Vec2{static_cast<float>(dx / d * speed), static_cast<float>(dy / d * speed)};
+    }
+    // RVO2's rule, as World::step applies it to a goal.
+    sim::Vec2 v = (next < a.waypoints.size() ? a.waypoints[next].from : *a.goal) - p;
+    if (sim::abs_sq(v) > speed * speed) v = sim::normalize(v) * speed;
+    return v;
+  }
+
+  sim::Vec2 noise(std::uint32_t i, std::int64_t step) const {
+    const float amplitude = s_.pref_velocity_noise_mps;
+    if (amplitude <= 0.0F) return {};
+    constexpr std::uint64_t kNoiseStream = 0x6E6F697365ULL;  // apart from the groups' streams
+    const auto n = static_cast<std::uint64_t>(step);
+    const double length = amplitude * detail::uniform01(s_.crowd_seed, kNoiseStream, i, 2 * n);
+    const double angle =
+        2.0 * std::numbers::pi * detail::uniform01(s_.crowd_seed, kNoiseStream, i, 2 * n + 1);
+    return {static_cast<float>(length * std::cos(angle)),
+            static_cast<float>(length * std::sin(angle))};
+  }
+
   const Scenario& s_;
   std::vector<std::size_t> next_;
+  std::vector<Point> previous_;
 };
 
 }  // namespace
@@ -219,7 +295,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& options) {
   const bool record = options.record_every_n_steps > 0;
   if (record) result.trajectory.record(world);
   Meter meter(s, positions(world));
-  Router router(s);
+  Router router(s, world);
   router.update(world);
 
   const double dt = s.time_step_s;

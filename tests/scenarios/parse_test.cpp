@@ -345,6 +345,51 @@ TEST(ScenarioParse, NonAsciiThatTomlppMishandlesIsRejectedCleanly) {
   EXPECT_EQ(parse_scenario(text, "ok.toml").description, "caf\xc3\xa9 \xc2\xa7");
 }
 
+TEST(ScenarioParse, WaypointsArePointsOrSegments) {
+  const Scenario s = parse_scenario(
+      replace_once(kValid, "goal = [5.0, 0.0] }",
+                   "goal = [5.0, 0.0], waypoints = [[0.0, 1.0], { from = [2.0, -1.0], to = "
+                   "[2.0, 1.0] }] }"),
+      "ok.toml");
+  const auto& w = s.agents[0].waypoints;
+  ASSERT_EQ(w.size(), 2U);
+  EXPECT_FALSE(w[0].is_segment());
+  EXPECT_EQ(w[0].from, (sim::Vec2{0.0F, 1.0F}));
+  EXPECT_TRUE(w[1].is_segment());
+  EXPECT_EQ(w[1].from, (sim::Vec2{2.0F, -1.0F}));
+  EXPECT_EQ(w[1].to, (sim::Vec2{2.0F, 1.0F}));
+  EXPECT_EQ(s.pref_velocity_noise_mps, 0.0F);  // off unless the file asks for it
+  // The study's doorway: a segment from wall to wall (its ends on the walls are allowed).
+  const Scenario ne = load_scenario(scenario_path("narrow_exit"));
+  ASSERT_EQ(ne.highlighted_agent().waypoints.size(), 1U);
+  EXPECT_TRUE(ne.highlighted_agent().waypoints[0].is_segment());
+  EXPECT_GT(ne.pref_velocity_noise_mps, 0.0F);
+}
+
+TEST(ScenarioParse, BadWaypointsAndNoiseNameTheKey) {
+  auto with_waypoints = [](const std::string& list) {
+    return error_of(replace_once(kValid, "goal = [5.0, 0.0] }",
+                                 "goal = [5.0, 0.0], waypoints = " + list + " }"));
+  };
+  EXPECT_THAT(with_waypoints("[{ from = [2.0, 1.0], to = [2.0, 1.0] }]"),
+              HasSubstr("bad.toml:27: groups[0].agents[0].waypoints[0].to: segment end points "
+                        "coincide"));
+  EXPECT_THAT(with_waypoints("[{ from = [2.0, 1.0], too = [2.0, 2.0] }]"),
+              HasSubstr("waypoints[0].too: unknown key (expected one of: from, to)"));
+  EXPECT_THAT(with_waypoints("[{ from = [2.0, 1.0] }]"),
+              HasSubstr("waypoints[0].to: missing required key"));
+  EXPECT_THAT(with_waypoints("[[1.0, 2.0, 3.0]]"), HasSubstr("waypoints: expected [x, y]"));
+  // A segment whose midpoint is inside a wall (the obstacle spans x -1..1, y 5..6).
+  EXPECT_THAT(with_waypoints("[{ from = [0.0, 5.2], to = [0.0, 5.8] }]"),
+              HasSubstr("has a waypoint inside obstacle"));
+  EXPECT_THAT(error_of(replace_once(kValid, "physics = \"none\"",
+                                    "physics = \"none\"\npref_velocity_noise_mps = 2")),
+              HasSubstr("simulation.pref_velocity_noise_mps: expected a number in [0, 1], got 2"));
+  EXPECT_THAT(error_of(replace_once(kValid, "physics = \"none\"",
+                                    "physics = \"none\"\nwaypoint_tolerance_m = 0")),
+              HasSubstr("simulation.waypoint_tolerance_m: expected a number in (0, 100]"));
+}
+
 TEST(ScenarioParse, MissingFileNamesThePath) {
   try {
     load_scenario("/nonexistent/pt.toml");

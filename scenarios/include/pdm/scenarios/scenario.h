@@ -55,11 +55,24 @@ enum class GoalRule {
 
 enum class GroupKind { list, ring, grid, random_in_rect };
 
+/// An intermediate goal: a point, or a segment such as a doorway (`from != to`). Towards a point
+/// the preferred velocity is RVO2's (goal - p, shortened to the preferred speed); the point is
+/// passed within Scenario::waypoint_tolerance_m. Towards a segment the agent heads at its
+/// preferred speed for the nearest point of the segment shrunk at both ends by its wall radius
+/// (obstacle_radius_m, else radius_m), so that it slides along the wall into the doorway instead
+/// of pressing against the wall beside it; the segment is passed when the centre crosses it.
+struct Waypoint {
+  sim::Vec2 from;
+  sim::Vec2 to;  ///< equal to `from` for a point
+
+  bool is_segment() const { return !(from == to); }
+};
+
 /// One explicitly listed agent.
 struct AgentSpec {
   sim::Vec2 start;
   std::optional<sim::Vec2> goal;
-  std::vector<sim::Vec2> waypoints;  ///< visited in order before the goal
+  std::vector<Waypoint> waypoints;  ///< visited in order before the goal
   SettingsPatch settings;
 };
 
@@ -86,11 +99,11 @@ struct GroupSpec {
   float min_separation_m = 0.0F;  ///< random_in_rect: centre distance between group members, m
   float jitter_m = 0.0F;          ///< grid/ring: uniform offset in [-j, j] per axis (crowd seed)
   GoalRule goal_rule = GoalRule::none;
-  sim::Vec2 goal;                    ///< GoalRule::point
-  sim::Vec2 goal_offset;             ///< GoalRule::offset
-  sim::Vec2 goal_origin;             ///< GoalRule::grid
-  sim::Vec2 goal_spacing_m;          ///< GoalRule::grid
-  std::vector<sim::Vec2> waypoints;  ///< generators: every member visits these, in order, first
+  sim::Vec2 goal;                   ///< GoalRule::point
+  sim::Vec2 goal_offset;            ///< GoalRule::offset
+  sim::Vec2 goal_origin;            ///< GoalRule::grid
+  sim::Vec2 goal_spacing_m;         ///< GoalRule::grid
+  std::vector<Waypoint> waypoints;  ///< generators: every member visits these, in order, first
   /// Generators: this member gets role highlighted (the group's role must be crowd).
   std::optional<int> highlighted_index;
   /// Per-agent overrides of a generator group: (index within the group, settings).
@@ -102,8 +115,8 @@ struct ScenarioAgent {
   sim::Vec2 start;
   std::optional<sim::Vec2> goal;  ///< none for standing agents
   /// Intermediate goals visited in order before `goal` (e.g. a doorway): the agent moves on to
-  /// the next one when within Scenario::waypoint_tolerance_m of the current one.
-  std::vector<sim::Vec2> waypoints;
+  /// the next one when it has passed the current one (see Waypoint).
+  std::vector<Waypoint> waypoints;
   sim::AgentSettings settings;
   Role role = Role::crowd;
   std::string group;
@@ -139,7 +152,11 @@ struct Scenario {
   double duration_limit_s = 30.0;
   double arrival_grace_s = 1.0;   ///< a run goes on this long after the highlighted agent arrives
   float goal_tolerance_m = 0.3F;  ///< an agent has arrived when this close to its goal
-  float waypoint_tolerance_m = 1.0F;  ///< a waypoint is passed when this close to it
+  float waypoint_tolerance_m = 1.0F;  ///< a point waypoint is passed when this close to it
+  /// Deterministic symmetry breaker (RVO2's Blocks example): each step every walking agent's
+  /// preferred velocity gets an offset of uniform length in [0, this] and uniform direction,
+  /// drawn from a counter-based hash of (crowd_seed, agent, step). 0 = off (RVO2 semantics).
+  float pref_velocity_noise_mps = 0.0F;
   std::uint64_t crowd_seed = 0;
   PhysicsMode physics = PhysicsMode::none;
   float body_radius_m = 0.25F;  ///< physical/drawn body radius (Box2D), m
