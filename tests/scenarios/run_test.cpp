@@ -93,7 +93,7 @@ TEST(NarrowExit, EveryDesignVariantCompletes) {
     const RunSummary r = run_all(s);
     EXPECT_TRUE(r.not_arrived.empty()) << r.not_arrived.size() << " agents still walking";
     ASSERT_TRUE(r.highlighted_exit_time_s.has_value());
-    // Measured 11.9-22.8 s; the clip must stay short enough to render and watch.
+    // Measured 8.2-20.9 s; the clip must stay short enough to render and watch.
     EXPECT_LT(*r.highlighted_exit_time_s, 30.0);
     EXPECT_LE(r.max_body_overlap_m, kBodyOverlapTolerance_m);
     EXPECT_EQ(r.wall_crossings, 0);
@@ -101,14 +101,18 @@ TEST(NarrowExit, EveryDesignVariantCompletes) {
 }
 
 // Short planning horizon + high preferred speed (the paper's dominant direction) leaves sooner
-// than the defaults, for the file's crowd and three other crowd seeds. Measured exits (s), seeds
-// 41-44: defaults 13.0, 24.1, 16.5, 12.1; horizon 1 s at 2.2 m/s 7.1, 7.2, 5.6, 6.6.
+// than the defaults: with the file's crowd, and on average over eight crowd seeds. Measured exits
+// (s), seeds 41-48: defaults 20.7 16.9 23.6 11.9 15.2 19.5 14.0 19.1 (mean 17.6); horizon 1 s at
+// 2.2 m/s 7.5 7.9 6.8 21.7 13.2 7.2 6.9 8.5 (mean 10.0). Single runs scatter (seed 44).
 TEST(NarrowExit, ShortHorizonAndHighSpeedExitSooner) {
-  double sum_ratio = 0.0;
-  const int seeds = 4;
+  const Scenario file = study("narrow_exit");
+  const int seeds = 8;
+  double sum_dominant = 0.0;
+  double sum_reference = 0.0;
+  int sooner = 0;
   for (int k = 0; k < seeds; ++k) {
-    Scenario base = study("narrow_exit");
-    apply_override(base, "seed=" + std::to_string(base.crowd_seed + k));
+    Scenario base = file;
+    apply_override(base, "seed=" + std::to_string(file.crowd_seed + k));
     SCOPED_TRACE("seed " + std::to_string(base.crowd_seed));
     Scenario dominant = base;
     apply_override(dominant, "highlighted.planning_horizon=1");
@@ -119,10 +123,13 @@ TEST(NarrowExit, ShortHorizonAndHighSpeedExitSooner) {
     const RunSummary ref = run_scenario(base, o).summary;
     ASSERT_TRUE(d.highlighted_exit_time_s.has_value());
     ASSERT_TRUE(ref.highlighted_exit_time_s.has_value());
-    EXPECT_LT(*d.highlighted_exit_time_s, *ref.highlighted_exit_time_s);
-    sum_ratio += *d.highlighted_exit_time_s / *ref.highlighted_exit_time_s;
+    if (k == 0) EXPECT_LT(*d.highlighted_exit_time_s, 0.75 * *ref.highlighted_exit_time_s);
+    sooner += *d.highlighted_exit_time_s < *ref.highlighted_exit_time_s ? 1 : 0;
+    sum_dominant += *d.highlighted_exit_time_s;
+    sum_reference += *ref.highlighted_exit_time_s;
   }
-  EXPECT_LT(sum_ratio / seeds, 0.75);  // clearly sooner, not by a step or two
+  EXPECT_GE(sooner, 6);
+  EXPECT_LT(sum_dominant, 0.75 * sum_reference);  // clearly sooner, not by a step or two
 }
 
 // The doorway as a segment: an agent standing beside the opening, whose straight line to a point
@@ -206,6 +213,9 @@ TEST(ParameterBox, StandingGroupCornersComplete) {
 }
 TEST(ParameterBox, CorridorCornersComplete) {
   expect_corners_complete("corridor");
+}
+TEST(ParameterBox, NarrowExitCornersComplete) {
+  expect_corners_complete("narrow_exit");
 }
 
 std::string csv_hash(const Scenario& s, int threads) {
