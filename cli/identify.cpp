@@ -55,6 +55,8 @@ void register_identify(CLI::App& app) {
   cmd->add_option("--particles", o->run.estimator.parameter_particles,
                   "interaction-parameter particles per pedestrian")
       ->capture_default_str();
+  cmd->add_flag("--orca-kinematics", o->run.estimator.orca_kinematics,
+                "EAKF members also move with ORCA among neighbours (first version; worse speed)");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
   cmd->callback([o] {
     o->run.import.format = identify::parse_track_format(o->format);

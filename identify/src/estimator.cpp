@@ -307,20 +307,27 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
     f.particle_x[j] = q.x;
     f.particle_y[j] = q.y;
   }
-  // EAKF members move with ORCA among the neighbours when the particles say that neighbours
-  // matter now, otherwise at their preferred velocity: a heavily constrained ORCA step keeps the
-  // current velocity and would leave the preferred speed unobservable for no reason.
+  // EAKF members walk at their preferred velocity (default): the walking speed then identifies
+  // the preferred speed, and ORCA (with interaction parameters that are still uncertain) does
+  // not pull it around; the particles above carry the interactions. With orca_kinematics the
+  // members move with ORCA among the neighbours when the particles say that neighbours matter
+  // now (the first version; measured worse for the preferred speed, docs/identify.md).
   bool unused = false;
   const std::size_t within_eakf = p_interacting >= 0.5 ? within_bar : 0;
+  const float vmax = s_.max_speed_mps;
   for (std::size_t i = 0; i < mk_; ++i) {
     double* x = kin(f, i);
     const double speed = x[kSpeed];
     const sim::Vec2 pref{static_cast<float>(speed * std::cos(x[kDir])),
                          static_cast<float>(speed * std::sin(x[kDir]))};
-    sim::Vec2 v;
-    const sim::Vec2 q =
-        integrate(f, a_bar, {float(x[kPx]), float(x[kPy])}, {float(x[kVx]), float(x[kVy])}, pref,
-                  dt, within_eakf, &v, &unused);
+    sim::Vec2 v, q;
+    if (s_.orca_kinematics) {
+      q = integrate(f, a_bar, {float(x[kPx]), float(x[kPy])}, {float(x[kVx]), float(x[kVy])}, pref,
+                    dt, within_eakf, &v, &unused);
+    } else {
+      v = sim::abs_sq(pref) > vmax * vmax ? sim::normalize(pref) * vmax : pref;
+      q = sim::Vec2{float(x[kPx]), float(x[kPy])} + v * static_cast<float>(dt);
+    }
     x[kPx] = q.x + s_.position_noise_m * scale * f.rng.normal();
     x[kPy] = q.y + s_.position_noise_m * scale * f.rng.normal();
     x[kVx] = v.x + s_.velocity_noise_mps * scale * f.rng.normal();

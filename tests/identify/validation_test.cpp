@@ -110,6 +110,8 @@ ValidationRun run_validation(double noise_m, std::uint64_t seed) {
   EstimatorSettings settings;
   settings.measurement_noise_m = noise_m;
   settings.seed = seed;
+  // For comparing with the first version's kinematics (docs/identify.md).
+  settings.orca_kinematics = std::getenv("PDM_IDENTIFY_ORCA_KINEMATICS") != nullptr;
   const auto model = regression::paper_model();
   const IdentifyResult result = identify_tracks(crowd.tracks, model, settings);
   ValidationRun run{score(crowd, result, model, 0.0),
@@ -139,8 +141,20 @@ void print_run(const char* sigma, std::uint64_t seed, const ValidationRun& run) 
 // for 90 % of agents, dominance within 0.1 for 80 %. They are printed and are NOT met
 // (docs/identify.md has the measured figures and the oracle bound below explains the dominance
 // part). The assertions are the levels the estimator does reach, so that a regression shows up.
+// Seeds 1-3, or 1..N with PDM_IDENTIFY_SEEDS=N in the environment (for the wider figures in
+// docs/identify.md).
+std::vector<std::uint64_t> validation_seeds() {
+  std::vector<std::uint64_t> seeds = {1, 2, 3};
+  if (const char* n = std::getenv("PDM_IDENTIFY_SEEDS")) {
+    seeds.clear();
+    for (int i = 1; i <= std::atoi(n); ++i)
+      seeds.push_back(static_cast<std::uint64_t>(i));
+  }
+  return seeds;
+}
+
 TEST(Validation, SyntheticCrowdLowNoise) {
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
+  for (std::uint64_t seed : validation_seeds()) {
     const ValidationRun run = run_validation(0.05, seed);
     print_run("0.05", seed, run);
     // The scene is meant to make everyone interact: most agents avoid others for >= 10 s.
@@ -153,7 +167,7 @@ TEST(Validation, SyntheticCrowdLowNoise) {
 }
 
 TEST(Validation, SyntheticCrowdHighNoise) {
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
+  for (std::uint64_t seed : validation_seeds()) {
     const ValidationRun run = run_validation(0.15, seed);
     print_run("0.15", seed, run);
     EXPECT_LT(run.all.mae[4], 0.25);

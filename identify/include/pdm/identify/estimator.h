@@ -5,8 +5,9 @@
 // Method (per pedestrian; docs/identify.md): a split filter.
 //  * Kinematics and preferred speed: an ensemble adjustment Kalman filter (serial EAKF, no
 //    perturbed observations) over [position, velocity, preferred direction, preferred speed].
-//    Its motion model is one single-agent ORCA step per annotation interval with the other
-//    pedestrians' filtered states as neighbours and the current interaction-parameter estimate.
+//    Its members walk at their preferred velocity (a random-walk direction); the walking speed
+//    identifies the preferred speed. (orca_kinematics: they also move with ORCA among the
+//    neighbours when the particles say that neighbours matter, as in the first version.)
 //  * Interaction parameters (neighbour distance, max neighbours, planning horizon, radius): a
 //    regularised particle filter. Each particle predicts the next position from the EAKF's mean
 //    state with its own parameters; weights come from the observed position and are forgotten
@@ -56,6 +57,10 @@ struct EstimatorSettings {
   std::uint64_t seed = 1;         ///< per pedestrian stream = hash(seed, id)
   int threads = 1;                ///< results do not depend on it
   ParameterSupport support;
+  /// false (default): the EAKF members walk at their preferred velocity and the particles alone
+  /// carry the ORCA interactions; true: the members also move with ORCA among the neighbours
+  /// when the particles say that neighbours change the velocity now (the first version).
+  bool orca_kinematics = false;
 };
 
 /// What the data said about one parameter.
