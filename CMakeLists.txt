@@ -14,6 +14,7 @@ option(PDM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(PDM_BUILD_TESTS "Build the test suite" ON)
 option(PDM_BUILD_BENCH "Build the benchmarks" ON)
 option(PDM_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(PDM_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(pdm)
@@ -29,6 +30,9 @@ add_subdirectory(identify)
 add_subdirectory(navigation)
 add_subdirectory(results)
 add_subdirectory(cli)
+if(PDM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 
 if(PDM_BUILD_TESTS)
   enable_testing()
