@@ -4,6 +4,7 @@ find_package(CLI11 REQUIRED)
 add_executable(pdm
   main.cpp
   # verbs (one file each; keep this list sorted)
+  cluster.cpp
   fit.cpp
   identify.cpp
   model.cpp
@@ -25,6 +26,7 @@ target_link_libraries(pdm PRIVATE pdm::study)
 target_link_libraries(pdm PRIVATE pdm::renderer pdm::scenarios)
 target_link_libraries(pdm PRIVATE pdm::regression pdm::results pdm::study)
 target_link_libraries(pdm PRIVATE pdm::identify)
+target_link_libraries(pdm PRIVATE pdm::cluster)
 target_link_libraries(pdm PRIVATE pdm::scenarios)
 set_target_properties(pdm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS pdm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -34,6 +34,7 @@ void register_all(CLI::App& app) {
   register_identify(app);
   register_navigate(app);
   register_vehicle(app);
+  register_cluster(app);
 }
 
 }  // namespace

@@ -26,4 +26,5 @@ void register_simulate_raters(CLI::App& app);  // simulate_raters.cpp: `study si
 void register_identify(CLI::App& app);  // identify.cpp: `identify`
 void register_simulate(CLI::App& app);   // simulate.cpp: `simulate`
 void register_reproduce(CLI::App& app);  // reproduce.cpp: `reproduce`
+void register_cluster(CLI::App& app);    // cluster.cpp: `cluster slurm stimuli|identify`, `cluster merge-identify`
 }  // namespace pdm::cli

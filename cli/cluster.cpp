@@ -1,0 +1,128 @@
+// `pdm cluster slurm stimuli SET`, `pdm cluster slurm identify FILES... -o OUT` and
+// `pdm cluster merge-identify OUT`: Slurm job arrays for stimulus sets and identify batches
+// (docs/cluster.md).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pdm/cluster/slurm.h"
+#include "pdm/common/error.h"
+#include "pdm/common/text.h"
+#include "verbs.h"
+
+namespace pdm::cli {
+namespace {
+
+struct SlurmArgs {
+  cluster::SlurmOptions options;
+  std::string pdm;
+  std::string args;
+};
+
+void add_slurm_options(CLI::App& cmd, SlurmArgs& a, const std::string& task_verb) {
+  cmd.add_option("--tasks", a.options.tasks, "array tasks (shards / groups of files)")
+      ->capture_default_str();
+  cmd.add_option("--partition", a.options.partition, "Slurm partition(s); default: the cluster's");
+  cmd.add_option("--time", a.options.time,
+                 "time limit per task (Slurm syntax: 30, 2:00:00, 1-12); default: partition's");
+  cmd.add_option("--cpus", a.options.cpus, "CPUs per task (also the task's --jobs / --threads)")
+      ->capture_default_str();
+  cmd.add_option("--mem", a.options.mem, "memory per task, e.g. 4G; default: the cluster's");
+  cmd.add_option("--pdm", a.pdm,
+                 "pdm binary the tasks run (must exist on the compute nodes); default: this one");
+  cmd.add_option("--args", a.args,
+                 "extra arguments for every `pdm " + task_verb +
+                     "`, split at spaces; write --args=\"--size 480x270 --set duration=5\"");
+  cmd.add_flag("--submit", a.options.submit, "submit with sbatch and print the job ids");
+}
+
+cluster::SlurmOptions resolved(const SlurmArgs& a) {
+  cluster::SlurmOptions o = a.options;
+  o.pdm = a.pdm.empty() ? std::filesystem::read_symlink("/proc/self/exe")
+                        : std::filesystem::path(a.pdm);
+  for (auto word : split_whitespace(a.args)) {
+    if (word.find_first_of("'\"") != std::string_view::npos)
+      throw InputError(
+          "", 0, "--args",
+          "arguments are split at spaces; quotes are not supported, got '" + a.args + "'");
+    o.task_args.emplace_back(word);
+  }
+  return o;
+}
+
+void print_jobs(const cluster::SlurmJobs& jobs) {
+  std::printf("wrote %s (array tasks 1-%d) and %s\n", jobs.array_script.c_str(), jobs.tasks,
+              jobs.merge_script.filename().c_str());
+  if (jobs.array_job_id)
+    std::printf("submitted array job %s (tasks 1-%d) and merge job %s (afterok:%s)\n",
+                jobs.array_job_id->c_str(), jobs.tasks, jobs.merge_job_id->c_str(),
+                jobs.array_job_id->c_str());
+  else
+    std::printf("submit with: sbatch %s, then sbatch --dependency=afterok:<id> %s\n",
+                jobs.array_script.c_str(), jobs.merge_script.c_str());
+}
+
+}  // namespace
+
+void register_cluster(CLI::App& app) {
+  CLI::App& cluster =
+      noun(app, "cluster", "stimulus builds and identify batches as cluster jobs (Slurm)");
+  CLI::App& slurm = noun(cluster, "slurm", "write (and submit) Slurm job arrays");
+
+  struct StimuliArgs {
+    SlurmArgs slurm;
+    std::string set;
+    std::string scenario_dir;
+  };
+  auto s = std::make_shared<StimuliArgs>();
+  auto* stimuli = slurm.add_subcommand(
+      "stimuli",
+      "job array: one `pdm stimuli build --shard K/N` per task, then a merge job that verifies "
+      "every video's hash and writes the manifest");
+  stimuli->add_option("set", s->set, "set folder holding manifest.json")->required();
+  stimuli->add_option("--scenario-dir", s->scenario_dir,
+                      "scenario files for build and analyse (default: the embedded ones)");
+  add_slurm_options(*stimuli, s->slurm, "stimuli build");
+  stimuli->callback([s] {
+    std::optional<std::filesystem::path> scen;
+    if (!s->scenario_dir.empty()) scen = s->scenario_dir;
+    print_jobs(cluster::slurm_stimuli(s->set, resolved(s->slurm), scen));
+  });
+
+  struct IdentifyArgs {
+    SlurmArgs slurm;
+    std::vector<std::string> files;
+    std::string out;
+  };
+  auto i = std::make_shared<IdentifyArgs>();
+  auto* identify = slurm.add_subcommand(
+      "identify",
+      "job array: `pdm identify` per trajectory file into OUT/<name>/, then a merge job that "
+      "checks every output and writes OUT/index.csv");
+  identify->add_option("FILES", i->files, "trajectory files")->required();
+  identify->add_option("-o,--out", i->out, "output folder")->required();
+  i->slurm.options.tasks = 0;
+  add_slurm_options(*identify, i->slurm, "identify");
+  identify->get_option("--tasks")->description("array tasks (default: one per file)");
+  identify->callback([i] {
+    cluster::SlurmOptions o = resolved(i->slurm);
+    if (o.tasks == 0) o.tasks = static_cast<int>(std::min<std::size_t>(i->files.size(), 1000));
+    std::vector<std::filesystem::path> files(i->files.begin(), i->files.end());
+    print_jobs(cluster::slurm_identify(files, i->out, o));
+  });
+
+  auto merge_out = std::make_shared<std::string>();
+  auto* merge = cluster.add_subcommand(
+      "merge-identify",
+      "check that every file of a `cluster slurm identify` batch has its outputs; write index.csv");
+  merge->add_option("out", *merge_out, "the batch's output folder")->required();
+  merge->callback([merge_out] {
+    const auto m = cluster::merge_identify(*merge_out);
+    std::printf("indexed %zu outputs (%zu pedestrians) in %s\n", m.outputs, m.pedestrians,
+                m.index.c_str());
+  });
+}
+
+}  // namespace pdm::cli
