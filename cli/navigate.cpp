@@ -9,6 +9,7 @@
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
 #include "pdm/navigation/crowd.h"
+#include "pdm/results/navigation_figure.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -33,6 +34,7 @@ void register_navigate(CLI::App& app) {
     navigation::CrowdSettings settings;
     std::string update_every = "2s";
     std::string out_dir;
+    double fov_deg = 0.0;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -67,13 +69,29 @@ void register_navigate(CLI::App& app) {
                   "the paper")
       ->default_val(0.0)
       ->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--fov", opt->fov_deg,
+                  "field of view for d_des, degrees: pedestrians outside +-fov/2 of the heading "
+                  "weigh --outside-weight; 0 = all equal, as in the paper")
+      ->default_val(0.0)
+      ->check(CLI::Range(0.0, 360.0));
+  cmd->add_option("--outside-weight", opt->settings.weighting.outside_weight,
+                  "weight of pedestrians outside the field of view, in [0, 1]")
+      ->default_val(0.25)
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--settle", opt->settings.settle_s,
+                  "complementarity gaps are averaged from this time on, s (default: after the "
+                  "second update)")
+      ->default_val(4.0)
+      ->check(CLI::Range(0.0, 3600.0));
   cmd->add_option("--threads", opt->settings.threads,
                   "runs in parallel (results do not depend on it)")
       ->default_val(1);
-  cmd->add_option("-o,--out", opt->out_dir,
-                  "write runs.csv, complementarity.csv and figure.svg (first run) to this folder");
+  cmd->add_option(
+      "-o,--out", opt->out_dir,
+      "write runs.csv, complementarity.csv and figure.png/.svg (first run) to this folder");
   cmd->callback([opt] {
     opt->settings.update_every_s = parse_seconds(opt->update_every, "--update-every");
+    opt->settings.weighting.field_of_view_rad = opt->fov_deg * 3.14159265358979323846 / 180.0;
     const auto summary = navigation::run_crowd(
         opt->scenario, opt->settings, navigation::identify_estimator(opt->settings.noise_m));
     const auto f = [](double v, int d) { return format_fixed(v, d); };
@@ -94,24 +112,32 @@ void register_navigate(CLI::App& app) {
     std::printf(
         "intrusions            %s s intimate (< 0.45 m), %s s personal (< 1.2 m) per run, mean\n",
         f(summary.intimate_time_mean_s, 3).c_str(), f(summary.personal_time_mean_s, 3).c_str());
+    std::printf("complementarity       mean |d_robot - d_des| from t = %s s on:\n",
+                format_double(opt->settings.settle_s).c_str());
     std::printf(
-        "complementarity       |d_robot - d_des|: %s to the estimated d_des, %s just before each "
-        "re-plan, %s to d_des from the true dominance (worst run %s)\n",
+        "  (a) planner         %s to the d_des it was given (%s just before each re-plan); "
+        "unreachable at %d of %d updates\n",
         f(summary.gap_estimated_mean, 4).c_str(), f(summary.gap_before_update_mean, 4).c_str(),
-        f(summary.gap_true_mean, 4).c_str(), f(summary.gap_true_max, 4).c_str());
-    if (summary.unreachable_updates > 0)
-      std::printf(
-          "note: d_des was out of the robot's reach at %d updates (nearest reachable used)\n",
-          summary.unreachable_updates);
+        summary.unreachable_updates, summary.updates);
+    std::printf(
+        "  (b) true d_des      %s (worst run %s); signed bias of d_des(est) - d_des(true) "
+        "%s\n",
+        f(summary.gap_true_mean, 4).c_str(), f(summary.gap_true_max, 4).c_str(),
+        f(summary.bias_true_mean, 4).c_str());
+    std::printf("  (c) perceived       %s = |identify(robot's own track) - d_robot|\n",
+                f(summary.gap_perceived_mean, 4).c_str());
+    std::printf("estimator             per pedestrian d_est - d_true: %s mean, %s mean absolute\n",
+                f(summary.pedestrian_error_mean, 4).c_str(),
+                f(summary.pedestrian_abs_error_mean, 4).c_str());
     if (!opt->out_dir.empty()) {
       const std::filesystem::path dir = opt->out_dir;
       ensure_writable_directory(dir);
       write_file_atomic(dir / "runs.csv", navigation::crowd_runs_csv(summary));
       write_file_atomic(dir / "complementarity.csv",
                         navigation::crowd_complementarity_csv(summary));
-      write_file_atomic(dir / "figure.svg", navigation::crowd_figure_svg(
-                                                summary.runs_detail.front(), summary.scenario));
-      std::printf("wrote %s/{runs.csv,complementarity.csv,figure.svg}\n", opt->out_dir.c_str());
+      results::write_crowd_figure(summary, dir / "figure");
+      std::printf("wrote %s/{runs.csv,complementarity.csv,figure.png,figure.svg}\n",
+                  opt->out_dir.c_str());
     }
   });
 }

@@ -8,6 +8,7 @@
 
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
+#include "pdm/results/navigation_figure.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -19,6 +20,7 @@ void register_vehicle(CLI::App& app) {
     std::vector<double> sweep{0.0, 0.25, 0.5, 0.75, 1.0};
     bool no_crossing_rule = false;
     std::string csv;
+    std::string figure;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -49,6 +51,8 @@ void register_vehicle(CLI::App& app) {
   cmd->add_flag("--no-crossing-rule", opt->no_crossing_rule,
                 "let the vehicle pass the stop line while a pedestrian is predicted on the road");
   cmd->add_option("--csv", opt->csv, "also write the sweep as CSV to this file");
+  cmd->add_option("--figure", opt->figure,
+                  "write the two cases at --s as a top-down figure: STEM.png and STEM.svg");
   cmd->callback([opt] {
     opt->planner.crossing_rule = !opt->no_crossing_rule;
     const auto report = navigation::run_vehicle_report(opt->scenario, opt->planner, opt->sweep);
@@ -67,6 +71,10 @@ void register_vehicle(CLI::App& app) {
     if (!opt->csv.empty()) {
       write_file_atomic(opt->csv, navigation::crossing_results_csv(report.sweep));
       std::printf("wrote %s\n", opt->csv.c_str());
+    }
+    if (!opt->figure.empty()) {
+      results::write_crossing_figure(report, opt->figure);
+      std::printf("wrote %s.png and %s.svg\n", opt->figure.c_str(), opt->figure.c_str());
     }
   });
 }

@@ -14,3 +14,8 @@ find_package(nlohmann_json 3.11 REQUIRED)
 target_sources(pdm_results PRIVATE src/stimulus_build.cpp src/stimulus_analysis.cpp)
 target_link_libraries(pdm_results PUBLIC pdm::renderer pdm::scenarios pdm::study
                                   PRIVATE nlohmann_json::nlohmann_json)
+
+# Navigation figures (`pdm navigate -o`, `pdm vehicle --figure`): here because navigation/ may
+# not use results/ (DESIGN.md §1).
+target_sources(pdm_results PRIVATE src/navigation_figure.cpp)
+target_link_libraries(pdm_results PUBLIC pdm::navigation)

@@ -131,6 +131,16 @@ double distance(sim::Vec2 a, sim::Vec2 b) {
   return std::hypot(double(a.x) - b.x, double(a.y) - b.y);
 }
 
+double segment_distance(sim::Vec2 p, sim::Vec2 a, sim::Vec2 b) {
+  const double dx = double(b.x) - a.x, dy = double(b.y) - a.y;
+  const double len2 = dx * dx + dy * dy;
+  const double t =
+      len2 > 0.0
+          ? std::clamp(((double(p.x) - a.x) * dx + (double(p.y) - a.y) * dy) / len2, 0.0, 1.0)
+          : 0.0;
+  return std::hypot(double(p.x) - (a.x + t * dx), double(p.y) - (a.y + t * dy));
+}
+
 CrowdRun run_one(const scenarios::Scenario& sc, const Layout& layout, const CrowdSettings& s,
                  const DominanceEstimator& estimator, std::uint64_t seed, bool keep_frames) {
   CrowdRun run;
@@ -192,8 +202,11 @@ CrowdRun run_one(const scenarios::Scenario& sc, const Layout& layout, const Crow
   std::vector<RobotRunMetrics> m(nr);
   std::vector<double> path(nr, 0.0);
   std::vector<sim::Vec2> end_position(nr);
-  std::vector<double> gap_est_sum(nr, 0.0), gap_true_sum(nr, 0.0);
+  std::vector<double> gap_est_sum(nr, 0.0), gap_true_sum(nr, 0.0), bias_sum(nr, 0.0);
   std::vector<int> gap_count(nr, 0);
+  std::vector<double> perceived(nr, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> perceived_sum(nr, 0.0);
+  std::vector<int> perceived_count(nr, 0);
   for (std::size_t j = 0; j < nr; ++j)
     m[j].min_distance_m = std::numeric_limits<double>::infinity();
   std::vector<double> d_des_est(nr, std::numeric_limits<double>::quiet_NaN());
@@ -225,6 +238,9 @@ CrowdRun run_one(const scenarios::Scenario& sc, const Layout& layout, const Crow
       if (!m[j].reached_goal) {
         path[j] += distance(before[j], pr);
         end_position[j] = pr;
+        m[j].max_path_deviation_m =
+            std::max(m[j].max_path_deviation_m,
+                     segment_distance(pr, sc.agents[r].start, *sc.agents[r].goal));
       }
       double nearest = std::numeric_limits<double>::infinity();
       for (std::size_t i : layout.pedestrians)
@@ -271,8 +287,22 @@ CrowdRun run_one(const scenarios::Scenario& sc, const Layout& layout, const Crow
           estimator(window, mix(seed, static_cast<std::uint64_t>(step)));
       if (est.size() != n)
         throw RuntimeError("dominance estimator returned the wrong number of values");
+      if (t >= s.settle_s)
+        for (std::size_t i : layout.pedestrians) {
+          run.pedestrian_error_sum += est[i] - true_d[i];
+          run.pedestrian_abs_error_sum += std::abs(est[i] - true_d[i]);
+          ++run.pedestrian_error_count;
+        }
       for (std::size_t j = 0; j < nr; ++j) {
         const std::size_t r = layout.robots[j];
+        // The estimator also sees the robots: its estimate of a robot is how an observer running
+        // the same identification would perceive it (over the window, with its past parameters).
+        perceived[j] = est[r];
+        if (t >= s.settle_s) {
+          perceived_sum[j] += std::abs(est[r] - robot_d[r]);
+          ++perceived_count[j];
+        }
+        ++m[j].updates;
         const double fresh = desired_for(r, est);
         // Smoothing over updates (s.smoothing in (0, 1]; 1 = use the newest estimate only).
         ++updates_done[j];
@@ -298,10 +328,11 @@ CrowdRun run_one(const scenarios::Scenario& sc, const Layout& layout, const Crow
         const double d_true = desired_for(r, true_d);
         const double d_est = std::isnan(d_des_est[j]) ? d_true : d_des_est[j];
         if (step % update_steps == 0 || t <= s.update_every_s)
-          run.samples.push_back({t, static_cast<int>(j), robot_d[r], d_est, d_true});
+          run.samples.push_back({t, static_cast<int>(j), robot_d[r], d_est, d_true, perceived[j]});
         if (t >= s.settle_s && !std::isnan(d_des_est[j])) {
           gap_est_sum[j] += std::abs(robot_d[r] - d_des_est[j]);
           gap_true_sum[j] += std::abs(robot_d[r] - d_true);
+          bias_sum[j] += d_des_est[j] - d_true;
           ++gap_count[j];
         }
       }
@@ -317,11 +348,15 @@ CrowdRun run_one(const scenarios::Scenario& sc, const Layout& layout, const Crow
     // SocNavBench's ratio: distance travelled / displacement (start to where the robot ended).
     const double straight = distance(sc.agents[r].start, end_position[j]);
     m[j].path_length_ratio = straight > 1e-6 ? path[j] / straight : 1.0;
+    if (!m[j].reached_goal)
+      m[j].remaining_distance_m = distance(end_position[j], *sc.agents[r].goal);
     if (lag_count[j] > 0) m[j].gap_before_update = lag_sum[j] / lag_count[j];
     if (gap_count[j] > 0) {
       m[j].gap_estimated = gap_est_sum[j] / gap_count[j];
       m[j].gap_true = gap_true_sum[j] / gap_count[j];
+      m[j].bias_true = bias_sum[j] / gap_count[j];
     }
+    if (perceived_count[j] > 0) m[j].gap_perceived = perceived_sum[j] / perceived_count[j];
   }
   run.robots = std::move(m);
   run.agent_dominance = true_d;
@@ -351,6 +386,13 @@ CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSe
   out.scenario = sc.name;
   out.runs = settings.seeds;
   out.robots_per_run = settings.robots;
+  out.body_radius_m = settings.body_radius_m > 0.0 ? settings.body_radius_m : sc.body_radius_m;
+  for (const auto& o : sc.obstacles) {
+    std::vector<std::array<double, 2>> polygon;
+    for (const auto& v : o.vertices)
+      polygon.push_back({v.x, v.y});
+    out.obstacles.push_back(std::move(polygon));
+  }
   out.runs_detail.resize(static_cast<std::size_t>(settings.seeds));
   // Each seed is independent and writes its own slot: results do not depend on the thread count.
   std::exception_ptr failure;
@@ -368,10 +410,14 @@ CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSe
   if (failure) std::rethrow_exception(failure);
 
   std::vector<double> times, ratios, mins;
-  double intimate = 0, personal = 0, gap_e = 0, gap_t = 0, gap_l = 0;
-  int robot_runs = 0, successes = 0, collisions = 0;
+  double intimate = 0, personal = 0, gap_e = 0, gap_t = 0, gap_l = 0, bias = 0, gap_p = 0;
+  double ped_err = 0, ped_abs = 0;
+  int robot_runs = 0, successes = 0, collisions = 0, ped_count = 0;
   out.min_distance_min_m = std::numeric_limits<double>::infinity();
   for (const auto& run : out.runs_detail) {
+    ped_err += run.pedestrian_error_sum;
+    ped_abs += run.pedestrian_abs_error_sum;
+    ped_count += run.pedestrian_error_count;
     for (const auto& r : run.robots) {
       ++robot_runs;
       successes += r.reached_goal ? 1 : 0;
@@ -387,6 +433,9 @@ CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSe
       gap_e += r.gap_estimated;
       gap_t += r.gap_true;
       gap_l += r.gap_before_update;
+      bias += r.bias_true;
+      gap_p += r.gap_perceived;
+      out.updates += r.updates;
       out.gap_true_max = std::max(out.gap_true_max, r.gap_true);
       out.unreachable_updates += r.unreachable_updates;
     }
@@ -401,14 +450,20 @@ CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSe
   out.gap_estimated_mean = gap_e / robot_runs;
   out.gap_true_mean = gap_t / robot_runs;
   out.gap_before_update_mean = gap_l / robot_runs;
+  out.bias_true_mean = bias / robot_runs;
+  out.gap_perceived_mean = gap_p / robot_runs;
+  if (ped_count > 0) {
+    out.pedestrian_error_mean = ped_err / ped_count;
+    out.pedestrian_abs_error_mean = ped_abs / ped_count;
+  }
   return out;
 }
 
 std::string crowd_runs_csv(const CrowdSummary& summary) {
   std::string out =
       "seed,robot,reached_goal,collision,time_to_goal_s,path_length_ratio,min_distance_m,"
-      "intimate_time_s,personal_time_s,gap_estimated,gap_before_update,gap_true,unreachable_"
-      "updates\n";
+      "intimate_time_s,personal_time_s,gap_estimated,gap_before_update,gap_true,bias_true,"
+      "gap_perceived,updates,unreachable_updates,remaining_distance_m,max_path_deviation_m\n";
   for (const auto& run : summary.runs_detail)
     for (std::size_t j = 0; j < run.robots.size(); ++j) {
       const auto& r = run.robots[j];
@@ -418,18 +473,24 @@ std::string crowd_runs_csv(const CrowdSummary& summary) {
              format_double(r.min_distance_m) + "," + format_double(r.intimate_time_s) + "," +
              format_double(r.personal_time_s) + "," + format_double(r.gap_estimated) + "," +
              format_double(r.gap_before_update) + "," + format_double(r.gap_true) + "," +
-             std::to_string(r.unreachable_updates) + "\n";
+             format_double(r.bias_true) + "," + format_double(r.gap_perceived) + "," +
+             std::to_string(r.updates) + "," + std::to_string(r.unreachable_updates) + "," +
+             format_double(r.remaining_distance_m) + "," + format_double(r.max_path_deviation_m) +
+             "\n";
     }
   return out;
 }
 
 std::string crowd_complementarity_csv(const CrowdSummary& summary) {
-  std::string out = "seed,time_s,robot,d_robot,d_des_estimated,d_des_true\n";
+  std::string out = "seed,time_s,robot,d_robot,d_des_estimated,d_des_true,d_robot_perceived\n";
   for (const auto& run : summary.runs_detail)
     for (const auto& c : run.samples)
-      out += std::to_string(run.seed) + "," + format_double(c.time_s) + "," +
-             std::to_string(c.robot) + "," + format_double(c.d_robot) + "," +
-             format_double(c.d_des_estimated) + "," + format_double(c.d_des_true) + "\n";
+      out +=
+          std::to_string(run.seed) + "," + format_double(c.time_s) + "," + std::to_string(c.robot) +
+          "," + format_double(c.d_robot) + "," + format_double(c.d_des_estimated) + "," +
+          format_double(c.d_des_true) + "," +
+          (std::isnan(c.d_robot_perceived) ? std::string() : format_double(c.d_robot_perceived)) +
+          "\n";
   return out;
 }
 

@@ -121,6 +121,17 @@ Rollout evaluate(const VehicleState& start, Control u, double prev_accel,
   // (predicted to be) on the road. A vehicle already past it is committed.
   const double stop_line_x = road.crossing_x_m - pl.stop_line_offset_m;
   const bool rule_applies = pl.crossing_rule && start.x + 0.5 * spec.length_m <= stop_line_x;
+  // Yielding (a pedestrian predicted on the road within the horizon): the vehicle must stay able
+  // to stop before the line (hard: braking at max_brake from the state after this control's
+  // first step, so a feasible control always remains at the next re-plan), and the speed term
+  // tracks the comfortable stopping profile to the line (0 at the line): a full stop is the
+  // cheapest way to wait, a crawl towards the pedestrian's path costs more than standing.
+  // Without stop_at_line the older rule applies: the rollout, its control held over the whole
+  // horizon, may not pass the line, which only allows ever slower approaches (a crawl).
+  const bool yielding = rule_applies && pl.stop_at_line &&
+                        std::any_of(predicted_y.begin(), predicted_y.end(),
+                                    [&](double py) { return std::abs(py) < road.half_width_m; });
+  bool first_step = true;
   Rollout r;
   r.cost += pl.w_jerk * std::pow((u.accel_mps2 - prev_accel) / spec.max_brake_mps2, 2);
   VehicleState s = start;
@@ -132,7 +143,12 @@ Rollout evaluate(const VehicleState& start, Control u, double prev_accel,
     const double reach =
         0.5 * spec.width_m + 0.5 * spec.length_m * std::abs(std::sin(s.heading_rad));
     if (std::abs(s.y) + reach > road.half_width_m) return {false, 0.0, 0.0};
-    double step_cost = pl.w_speed * std::pow((s.speed_mps - v_des) / v_des, 2) +
+    double v_ref = v_des;
+    if (yielding) {
+      const double to_line_m = std::max(0.0, stop_line_x - (s.x + 0.5 * spec.length_m));
+      v_ref = std::min(v_des, std::sqrt(2.0 * pl.comfort_brake_mps2 * to_line_m));
+    }
+    double step_cost = pl.w_speed * std::pow((s.speed_mps - v_ref) / v_des, 2) +
                        pl.w_lateral * std::pow(lateral / road.lane_half_width_m, 2) +
                        pl.w_heading * s.heading_rad * s.heading_rad +
                        pl.w_accel * std::pow(u.accel_mps2 / accel_limit, 2) +
@@ -146,7 +162,14 @@ Rollout evaluate(const VehicleState& start, Control u, double prev_accel,
     const double envelope_gap = clearance(s, spec, ped, stopping_m);
     r.min_clearance_m = std::min(r.min_clearance_m, envelope_gap);
     if (envelope_gap < pl.safety_margin_m) r.feasible = false;
-    if (rule_applies && std::abs(py) < road.half_width_m && s.x + 0.5 * spec.length_m > stop_line_x)
+    if (yielding && first_step) {
+      const double stop_m =
+          s.speed_mps * s.speed_mps / (2.0 * spec.max_brake_mps2) + s.speed_mps * dt;
+      if (s.x + 0.5 * spec.length_m + stop_m > stop_line_x + 1e-9) r.feasible = false;
+    }
+    first_step = false;
+    if (rule_applies && !pl.stop_at_line && std::abs(py) < road.half_width_m &&
+        s.x + 0.5 * spec.length_m > stop_line_x)
       r.feasible = false;
     // The paper's dominance-aware proximity term: C_ped * exp(-s * d_i - ||p_i - p_v||).
     step_cost += ped_weight * std::exp(-gap);
@@ -203,7 +226,15 @@ void check_range(double v, double lo, double hi, const std::string& field) {
 }  // namespace
 
 const char* to_string(Decision decision) {
-  return decision == Decision::stop ? "stop" : "continue";
+  switch (decision) {
+    case Decision::stop:
+      return "stop";
+    case Decision::slow:
+      return "slow";
+    case Decision::continue_:
+      return "continue";
+  }
+  return "?";
 }
 
 CrossingScenario default_crossing_scenario() {
@@ -241,6 +272,7 @@ void validate(const CrossingScenario& sc, const PlannerSettings& pl) {
   check_range(pl.brake_samples, 0, 100, "brake_samples");
   check_range(pl.comfort_brake_mps2, 0.1, 20.0, "comfort_brake_mps2");
   check_range(pl.stop_line_offset_m, 0.0, 50.0, "stop_line_offset_m");
+  check_range(pl.standstill_mps, 0.0, 5.0, "standstill_mps");
   check_range(pl.steer_samples, 1, 101, "steer_samples");
   check_range(sc.time_step_s, 0.005, 1.0, "time_step_s");
   check_range(sc.duration_s, sc.time_step_s, 600.0, "duration_s");
@@ -287,6 +319,7 @@ CrossingResult run_crossing(const CrossingScenario& sc, const CrossingCase& c,
   double prev_accel = 0.0;
   res.min_clearance_m = clearance(v, sc.vehicle, {sc.road.crossing_x_m, ped_y});
   res.min_speed_before_crossing_mps = v.speed_mps;
+  res.trace.push_back({0.0, v.x, v.y, v.heading_rad, v.speed_mps, ped_y});
   const int steps = static_cast<int>(std::lround(sc.duration_s / sc.time_step_s));
   for (int k = 0; k < steps; ++k) {
     const double t = (k + 1) * sc.time_step_s;
@@ -304,8 +337,15 @@ CrossingResult run_crossing(const CrossingScenario& sc, const CrossingCase& c,
     res.collision = res.collision || gap < c.body_radius_m;
     res.max_lateral_offset_m =
         std::max(res.max_lateral_offset_m, std::abs(v.y - sc.road.lane_center_y_m));
-    if (v.x + 0.5 * sc.vehicle.length_m < sc.road.crossing_x_m)
+    res.trace.push_back({t, v.x, v.y, v.heading_rad, v.speed_mps, ped_y});
+    const double front_gap_m = sc.road.crossing_x_m - (v.x + 0.5 * sc.vehicle.length_m);
+    if (front_gap_m > 0.0) {
       res.min_speed_before_crossing_mps = std::min(res.min_speed_before_crossing_mps, v.speed_mps);
+      if (v.speed_mps < pl.standstill_mps) {
+        res.standstill_time_s += sc.time_step_s;
+        if (res.stop_gap_m < 0.0) res.stop_gap_m = front_gap_m;
+      }
+    }
     if (res.vehicle_clear_time_s < 0 &&
         v.x - 0.5 * sc.vehicle.length_m > sc.road.crossing_x_m + c.body_radius_m)
       res.vehicle_clear_time_s = t;
@@ -324,7 +364,9 @@ CrossingResult run_crossing(const CrossingScenario& sc, const CrossingCase& c,
   const bool ped_first = res.pedestrian_cleared_lane_time_s >= 0 &&
                          (res.vehicle_clear_time_s < 0 ||
                           res.pedestrian_cleared_lane_time_s < res.vehicle_clear_time_s);
-  res.decision = ped_first ? Decision::stop : Decision::continue_;
+  res.decision = !ped_first                    ? Decision::continue_
+                 : res.standstill_time_s > 0.0 ? Decision::stop
+                                               : Decision::slow;
   return res;
 }
 
@@ -360,7 +402,7 @@ std::string crossing_results_csv(const std::vector<CrossingResult>& results) {
   std::string out =
       "case,dominance,s,proximity_weight,decision,min_clearance_m,min_speed_before_crossing_mps,"
       "vehicle_clear_time_s,pedestrian_cleared_lane_time_s,pedestrian_cross_time_s,"
-      "max_lateral_offset_m,emergency_steps,collision\n";
+      "max_lateral_offset_m,standstill_time_s,stop_gap_m,emergency_steps,collision\n";
   for (const auto& r : results) {
     out += r.name + "," + format_double(r.dominance) + "," + format_double(r.safety_s) + "," +
            format_double(std::exp(-r.safety_s * r.dominance)) + "," + to_string(r.decision) + "," +
@@ -368,7 +410,8 @@ std::string crossing_results_csv(const std::vector<CrossingResult>& results) {
            "," + format_double(r.vehicle_clear_time_s) + "," +
            format_double(r.pedestrian_cleared_lane_time_s) + "," +
            format_double(r.pedestrian_cross_time_s) + "," + format_double(r.max_lateral_offset_m) +
-           "," + std::to_string(r.emergency_steps) + "," + (r.collision ? "1" : "0") + "\n";
+           "," + format_double(r.standstill_time_s) + "," + format_double(r.stop_gap_m) + "," +
+           std::to_string(r.emergency_steps) + "," + (r.collision ? "1" : "0") + "\n";
   }
   return out;
 }
@@ -380,8 +423,9 @@ std::string crossing_results_table(const std::vector<CrossingResult>& results) {
   };
   auto time = [](double t) { return t < 0 ? std::string("never") : format_fixed(t, 1); };
   std::string out =
-      "case          d      s  e^(-s d)  decision  min clear m  min speed m/s  vehicle past s  ped "
-      "through lane s\n";
+      "case          d      s  e^(-s d)  decision  min clear m  min speed m/s  stood s  stop gap m "
+      " "
+      "vehicle past s  ped through lane s\n";
   for (const auto& r : results) {
     std::string name = r.name.substr(0, 12);
     name.resize(12, ' ');
@@ -389,6 +433,8 @@ std::string crossing_results_table(const std::vector<CrossingResult>& results) {
            pad(format_fixed(std::exp(-r.safety_s * r.dominance), 3), 10) +
            pad(to_string(r.decision), 10) + pad(format_fixed(r.min_clearance_m, 2), 13) +
            pad(format_fixed(r.min_speed_before_crossing_mps, 2), 15) +
+           pad(format_fixed(r.standstill_time_s, 1), 9) +
+           pad(r.stop_gap_m < 0 ? std::string("-") : format_fixed(r.stop_gap_m, 2), 12) +
            pad(time(r.vehicle_clear_time_s), 16) + pad(time(r.pedestrian_cleared_lane_time_s), 20) +
            (r.collision ? "  COLLISION" : "") + (r.emergency_steps > 0 ? "  emergency" : "") + "\n";
   }

@@ -30,8 +30,13 @@ TEST(Vehicle, StopsForDominantAndContinuesPastSubmissive) {
   const auto dom = run_crossing(sc, find_case(sc, "dominant"), pl);
   const auto sub = run_crossing(sc, find_case(sc, "submissive"), pl);
   EXPECT_EQ(dom.decision, Decision::stop);
-  EXPECT_LT(dom.min_speed_before_crossing_mps, 1.0);  // it really brakes to (nearly) a standstill
+  // A real stop: standing still before the stop line for a while, not a crawl.
+  EXPECT_LT(dom.min_speed_before_crossing_mps, pl.standstill_mps);
+  EXPECT_GT(dom.standstill_time_s, 0.5);
+  EXPECT_GE(dom.stop_gap_m, pl.stop_line_offset_m - 1e-9);
+  EXPECT_LT(dom.stop_gap_m, pl.stop_line_offset_m + 1.0);
   EXPECT_EQ(sub.decision, Decision::continue_);
+  EXPECT_EQ(sub.standstill_time_s, 0.0);
   EXPECT_GT(sub.min_speed_before_crossing_mps, 0.8 * sc.vehicle_speed_mps);
   for (const auto* r : {&dom, &sub}) {
     EXPECT_FALSE(r->collision) << r->name;
@@ -58,6 +63,28 @@ TEST(Vehicle, SZeroIsDominanceBlind) {
   // ... but not at s = 1, where the planner uses dominance (so the check above can fail).
   pl.safety_s = 1.0;
   EXPECT_NE(fingerprint(run_crossing(sc, a, pl)), fingerprint(run_crossing(sc, b, pl)));
+}
+
+TEST(Vehicle, WithoutTheStopProfileTheYieldIsACrawl) {
+  // The check above can fail: with the plain speed term the car rolls up to the line instead.
+  const CrossingScenario sc = default_crossing_scenario();
+  PlannerSettings pl;
+  pl.stop_at_line = false;
+  const auto dom = run_crossing(sc, find_case(sc, "dominant"), pl);
+  EXPECT_EQ(dom.decision, Decision::slow);
+  EXPECT_GT(dom.min_speed_before_crossing_mps, pl.standstill_mps);
+}
+
+TEST(Vehicle, TraceFollowsTheRun) {
+  const CrossingScenario sc = default_crossing_scenario();
+  const auto r = run_crossing(sc, sc.cases[0], PlannerSettings{});
+  ASSERT_GT(r.trace.size(), 10U);
+  EXPECT_EQ(r.trace.front().time_s, 0.0);
+  EXPECT_EQ(r.trace.front().vehicle_x_m, sc.vehicle_start_x_m);
+  for (std::size_t k = 1; k < r.trace.size(); ++k) {
+    EXPECT_NEAR(r.trace[k].time_s - r.trace[k - 1].time_s, sc.time_step_s, 1e-9);
+    EXPECT_GE(r.trace[k].vehicle_x_m, r.trace[k - 1].vehicle_x_m - 1e-12);  // never reverses
+  }
 }
 
 TEST(Vehicle, SweepIsDeterministicAndCoversEveryCase) {

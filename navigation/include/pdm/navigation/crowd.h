@@ -35,7 +35,9 @@ struct CrowdSettings {
   /// d_des smoothing over updates: d <- d + a (d_new - d). a = 1 uses the newest estimate only;
   /// 0 means a = 1/k at the k-th update (the running mean, right when the crowd is fixed).
   double smoothing = 0.5;
-  double settle_s = 4.0;             ///< complementarity gaps are averaged after this time
+  /// Complementarity gaps are averaged from this time on ("once the estimates settle"): by
+  /// default after the second update, when the estimator has seen at least 4 s of tracks.
+  double settle_s = 4.0;
   double body_radius_m = 0.0;        ///< 0: the scenario's body radius
   double robot_max_speed_mps = 1.5;  ///< the robots' hard speed limit
   RobotProfile robot = default_robot_profile();
@@ -65,8 +67,15 @@ struct RobotRunMetrics {
   double personal_time_s = 0.0;    ///< time with a pedestrian closer than 1.2 m
   double gap_estimated = 0.0;      ///< mean |d_robot - d_des(estimated)| after settling
   double gap_true = 0.0;           ///< mean |d_robot - d_des(true dominance)| after settling
+  double bias_true = 0.0;          ///< mean d_des(estimated) - d_des(true) after settling (signed)
   double gap_before_update = 0.0;  ///< mean |d_robot - new d_des| just before each re-plan
-  int unreachable_updates = 0;     ///< updates where d_des was out of the robot's reach
+  /// Mean |d_perceived - d_robot| at updates after settling: d_perceived is the identification
+  /// runtime's estimate of the robot itself from its own noisy track (what an observer would see).
+  double gap_perceived = 0.0;
+  double remaining_distance_m = 0.0;  ///< distance to the goal at the end (0 when reached)
+  double max_path_deviation_m = 0.0;  ///< largest distance from the straight start-goal segment
+  int updates = 0;                    ///< re-plans
+  int unreachable_updates = 0;        ///< updates where d_des was out of the robot's reach
 };
 
 /// One complementarity sample (per update).
@@ -76,6 +85,7 @@ struct ComplementaritySample {
   double d_robot = 0.0;
   double d_des_estimated = 0.0;
   double d_des_true = 0.0;
+  double d_robot_perceived = 0.0;  ///< the estimator's view of the robot (NaN before an update)
 };
 
 struct CrowdRun {
@@ -87,6 +97,10 @@ struct CrowdRun {
   std::vector<std::vector<std::array<double, 2>>> frames;  ///< [frame][agent]
   std::vector<double> agent_dominance;  ///< pedestrians: true; robots: their last d
   std::vector<bool> is_robot;
+  /// Per-pedestrian estimation error over updates after settling (d_est - d_true).
+  double pedestrian_error_sum = 0.0;
+  double pedestrian_abs_error_sum = 0.0;
+  int pedestrian_error_count = 0;
 };
 
 struct CrowdSummary {
@@ -104,9 +118,18 @@ struct CrowdSummary {
   double gap_estimated_mean = 0.0;
   double gap_true_mean = 0.0;
   double gap_before_update_mean = 0.0;
-  double gap_true_max = 0.0;  ///< worst robot-run mean
+  double gap_true_max = 0.0;    ///< worst robot-run mean
+  double bias_true_mean = 0.0;  ///< mean signed d_des(estimated) - d_des(true)
+  double gap_perceived_mean = 0.0;
+  /// Per-pedestrian estimates after settling: mean d_est - d_true and mean |d_est - d_true|.
+  double pedestrian_error_mean = 0.0;
+  double pedestrian_abs_error_mean = 0.0;
+  int updates = 0;
   int unreachable_updates = 0;
   std::vector<CrowdRun> runs_detail;  ///< every run (frames kept for the first only)
+  /// The scene, for figures: obstacle polygons (m) and the body radius used for collisions.
+  std::vector<std::vector<std::array<double, 2>>> obstacles;
+  double body_radius_m = 0.0;
 };
 
 /// The estimator the robots use by default: the identification runtime (identify/) on the
@@ -122,8 +145,8 @@ CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSe
 /// Per robot-run CSV (one row per seed and robot) and complementarity-over-time CSV.
 std::string crowd_runs_csv(const CrowdSummary& summary);
 std::string crowd_complementarity_csv(const CrowdSummary& summary);
-/// Top-down SVG of one run: pedestrians' paths coloured by dominance (blue = submissive,
-/// red = dominant), the robots' by their own dominance, drawn thicker.
+/// Deprecated: hand-written SVG, kept until results/src/reproduce.cpp moves to
+/// results::write_crowd_figure (pdm/results/navigation_figure.h, cairo PNG + SVG).
 std::string crowd_figure_svg(const CrowdRun& run, const std::string& title);
 
 }  // namespace pdm::navigation

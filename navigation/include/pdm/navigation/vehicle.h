@@ -68,6 +68,11 @@ struct PlannerSettings {
   bool crossing_rule =
       true;  ///< do not pass the stop line while a pedestrian is predicted on the road
   double stop_line_offset_m = 2.0;  ///< stop line this far before the crossing
+  /// While yielding (crossing rule active, a pedestrian predicted on the road) the speed term
+  /// tracks the comfortable stopping profile to the stop line, sqrt(2 * comfort_brake * gap), so
+  /// standing at the line costs nothing and crawling towards the pedestrian's path costs more.
+  bool stop_at_line = true;
+  double standstill_mps = 0.1;  ///< speeds below this count as standing still
   double horizon_s = 3.0;
   int brake_samples = 8;  ///< decelerations evenly spaced down to -max_brake (0 is always sampled)
   int accel_samples = 4;  ///< accelerations evenly spaced up to +max_accel
@@ -81,9 +86,20 @@ struct PlannerSettings {
   double w_lane = 20.0;  ///< manoeuvre: body outside the own lane
 };
 
-/// stop: the vehicle yields (the pedestrian is through the vehicle's lane before the vehicle has
-/// passed the crossing); continue_: the vehicle passes first.
-enum class Decision { stop, continue_ };
+/// stop: the vehicle comes to a standstill before the crossing and the pedestrian is through the
+/// vehicle's lane before the vehicle has passed; slow: the pedestrian goes first but the vehicle
+/// never stood still (a rolling yield); continue_: the vehicle passes first.
+enum class Decision { stop, slow, continue_ };
+
+/// One simulation step of a crossing run (for figures).
+struct CrossingSample {
+  double time_s = 0.0;
+  double vehicle_x_m = 0.0;  ///< centre of the body
+  double vehicle_y_m = 0.0;
+  double heading_rad = 0.0;
+  double speed_mps = 0.0;
+  double pedestrian_y_m = 0.0;  ///< the pedestrian walks along x = crossing_x_m
+};
 
 struct CrossingResult {
   std::string name;
@@ -92,6 +108,9 @@ struct CrossingResult {
   Decision decision = Decision::continue_;
   double min_clearance_m = 0.0;  ///< pedestrian centre to vehicle body, over the run
   double min_speed_before_crossing_mps = 0.0;
+  double standstill_time_s = 0.0;  ///< time below standstill_mps with the front before the crossing
+  double stop_gap_m =
+      -1.0;  ///< front of the vehicle to the crossing when it first stood; -1: never
   double vehicle_clear_time_s = -1.0;     ///< rear of the vehicle past the crossing; -1 if never
   double pedestrian_cross_time_s = -1.0;  ///< pedestrian reached the far kerb; -1 if never
   double pedestrian_cleared_lane_time_s =
@@ -99,6 +118,7 @@ struct CrossingResult {
   double max_lateral_offset_m = 0.0;  ///< largest |y - lane centre|
   int emergency_steps = 0;            ///< steps on which every rollout broke the margin
   bool collision = false;             ///< clearance below the pedestrian's body radius
+  std::vector<CrossingSample> trace;  ///< every step, starting with the initial state
 };
 
 /// The two crossing cases of the paper's figure (dominant and submissive pedestrian), each timed
