@@ -5,8 +5,8 @@
 #include <map>
 
 #include "pdm/common/error.h"
+#include "pdm/common/random.h"
 #include "pdm/common/text.h"
-#include "random.h"
 #include "solver.h"
 
 namespace pdm::regression {
@@ -300,7 +300,7 @@ BootstrapResult bootstrap_videos(const Dataset& data, const FitOptions& options,
   const double lambda = ridge_lambda(options);
   std::vector<std::vector<double>> draws(static_cast<size_t>(x.cols()));
   for (int b = 0; b < boot.replicates; ++b) {
-    detail::Rng rng(detail::stream_seed(boot.seed, 0x766964656f73ULL, static_cast<uint64_t>(b)));
+    Rng rng(stream_seed(boot.seed, 0x766964656f73ULL, static_cast<uint64_t>(b)));
     MatrixXd xb(n, x.cols());
     VectorXd yb(n);
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -348,7 +348,7 @@ BootstrapResult bootstrap_raters(const Dataset& data, std::span<const Rating> ra
   std::vector<std::vector<double>> draws(static_cast<size_t>(x.cols()));
   MatrixXd sums(n, 4), counts(n, 4);
   for (int b = 0; b < boot.replicates; ++b) {
-    detail::Rng rng(detail::stream_seed(boot.seed, 0x726174657273ULL, static_cast<uint64_t>(b)));
+    Rng rng(stream_seed(boot.seed, 0x726174657273ULL, static_cast<uint64_t>(b)));
     sums.setZero();
     counts.setZero();
     for (size_t c = 0; c < clusters.size(); ++c)

@@ -4,13 +4,11 @@
 #include <cstdio>
 #include <map>
 
+#include "pdm/common/random.h"
 #include "pdm/regression/panel.h"
-#include "random.h"
 
 namespace pdm::regression {
 namespace {
-
-using detail::Rng;
 
 constexpr std::uint64_t kStreamHit = 0x55;
 // The batch is published Mon Mar 02 2020 22:00:00 PST (06:00 UTC Mar 03); workers accept over
@@ -139,7 +137,7 @@ std::string mturk_batch_results(const Panel& panel, std::span<const PlanSlot> pl
   header.emplace_back("Approve");
   header.emplace_back("Reject");
 
-  Rng batch(detail::stream_seed(panel.seed, kStreamHit, ~0ULL));
+  Rng batch(stream_seed(panel.seed, kStreamHit, ~0ULL));
   const std::string hit_type = random_token(batch, 30);
   const std::string annotation =
       "BatchId:" + std::to_string(4000000 + batch.below(999999)) +
@@ -154,7 +152,7 @@ std::string mturk_batch_results(const Panel& panel, std::span<const PlanSlot> pl
   for (size_t s = 0; s < plan.size() && s < panel.participants.size(); ++s) {
     const auto& slot = plan[s];
     const auto& p = panel.participants[s];
-    Rng rng(detail::stream_seed(panel.seed, kStreamHit, s));
+    Rng rng(stream_seed(panel.seed, kStreamHit, s));
     std::map<std::string, std::string> cell;
     const long long accept = kCreationUtc + 300 + static_cast<long long>(rng.below(5 * 86400));
     const long long submit = accept + p.work_time_s;

@@ -6,13 +6,10 @@
 #include <numeric>
 
 #include "pdm/common/error.h"
+#include "pdm/common/random.h"
 #include "pdm/common/text.h"
-#include "random.h"
 
 namespace pdm::regression {
-
-using detail::Rng;
-using detail::stream_seed;
 
 namespace {
 
@@ -35,7 +32,7 @@ void validate(const RaterModel& m) {
 int binomial4(Rng& rng, double q) {
   int k = 0;
   for (int i = 0; i < 4; ++i)
-    k += rng.uniform() < q ? 1 : 0;
+    k += rng.uniform01() < q ? 1 : 0;
   return k;
 }
 
@@ -56,18 +53,18 @@ Participant simulate_participant(const PlanSlot& slot, size_t position,
   Participant p;
   p.slot = slot.slot;
   p.worker_id = random_id(rng, 'A', 14);
-  p.careless = rng.uniform() < model.careless_share;
+  p.careless = rng.uniform01() < model.careless_share;
   p.attention_passed = !p.careless;
   p.attention_response = p.careless ? 1 + static_cast<int>(rng.below(4)) : 5;
   // Demographics in the proportions the dissertation reports (217 m, 172 f, 1 other; 35.3 ± 11.1).
-  const double g = rng.uniform() * 390.0;
+  const double g = rng.uniform01() * 390.0;
   p.gender = g < 217 ? "male" : (g < 389 ? "female" : "other");
   p.age = static_cast<int>(std::clamp(std::lround(35.29 + 11.13 * rng.normal()), 18L, 75L));
   const double leniency = std::clamp(model.leniency_sd * rng.normal(), -0.25, 0.25);
   for (const auto& id : slot.videos) {
     VideoAnswer a;
     a.video = id;
-    a.plays = 1 + (rng.uniform() < 0.3 ? 1 : 0) + (rng.uniform() < 0.1 ? 1 : 0);
+    a.plays = 1 + (rng.uniform01() < 0.3 ? 1 : 0) + (rng.uniform01() < 0.1 ? 1 : 0);
     if (p.careless) {
       for (auto& v : a.items)
         v = 1 + static_cast<int>(rng.below(5));
@@ -87,7 +84,7 @@ Participant simulate_participant(const PlanSlot& slot, size_t position,
   }
   const double per_video_s = p.careless ? 12.0 : 45.0;
   p.work_time_s = static_cast<int>(std::lround(
-      90.0 + per_video_s * static_cast<double>(slot.videos.size()) * (1.0 + 0.3 * rng.uniform()) +
+      90.0 + per_video_s * static_cast<double>(slot.videos.size()) * (1.0 + 0.3 * rng.uniform01()) +
       60.0 * std::fabs(rng.normal())));
   return p;
 }
@@ -164,7 +161,7 @@ std::vector<PlanSlot> balanced_plan(std::span<const PanelVideo> videos, int part
     // Least-shown videos first, random among ties: every video is shown equally often (±1).
     std::vector<std::pair<std::pair<int, std::uint64_t>, std::string>> keyed;
     for (const auto& id : by_scenario[scenario])
-      keyed.push_back({{shown[id], rng.bits()}, id});
+      keyed.push_back({{shown[id], rng.next()}, id});
     std::sort(keyed.begin(), keyed.end());
     PlanSlot slot{s + 1, scenario, {}};
     for (int k = 0; k < per_participant; ++k) {
@@ -190,7 +187,7 @@ std::vector<PanelVideo> uniform_design(int per_scenario, std::uint64_t seed) {
       v.scenario = std::string(scenario);
       for (size_t k = 0; k < kMotionParameterCount; ++k) {
         const auto& info = kMotionParameters[k];
-        double value = info.min + (info.max - info.min) * rng.uniform();
+        double value = info.min + (info.max - info.min) * rng.uniform01();
         if (info.integer) value = std::round(value);
         v.parameters[k] = value;
       }

@@ -9,9 +9,9 @@
 
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
+#include "pdm/common/random.h"
 #include "pdm/common/sha256.h"
 #include "pdm/common/version.h"
-#include "random.h"
 
 namespace pdm::study {
 namespace {
@@ -59,7 +59,7 @@ double parameter_value(size_t k, double u) {
   return std::clamp(r, info.min, info.max);
 }
 
-std::vector<MotionParameters> draw(Sampler sampler, int n, detail::Rng& rng) {
+std::vector<MotionParameters> draw(Sampler sampler, int n, Rng& rng) {
   std::vector<MotionParameters> out(static_cast<size_t>(n));
   if (sampler == Sampler::uniform) {
     for (auto& p : out)
@@ -133,7 +133,7 @@ Manifest design_stimuli(const DesignOptions& options) {
     };
     m.entries.push_back(
         entry_for(reference_video_id(s.id), VideoRole::reference, default_motion_parameters()));
-    detail::Rng rng(detail::stream_seed(options.seed, s.id));
+    Rng rng(stream_seed(options.seed, s.id));
     const auto draws = draw(options.sampler, options.per_scenario, rng);
     for (size_t i = 0; i < draws.size(); ++i)
       m.entries.push_back(entry_for(question_video_id(s.id, static_cast<int>(i) + 1),

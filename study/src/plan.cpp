@@ -9,9 +9,9 @@
 #include "pdm/common/csv.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
+#include "pdm/common/random.h"
 #include "pdm/common/text.h"
 #include "pdm/common/version.h"
-#include "random.h"
 
 namespace pdm::study {
 namespace {
@@ -39,8 +39,7 @@ class PairCounts {
 
 // Least-rated-first greedy: each pick takes the video with the fewest ratings so far, then the
 // fewest co-occurrences with the block's members; ties go to a random order drawn per block.
-std::vector<Block> greedy_blocks(int videos, int slots, int k, detail::Rng& rng,
-                                 PairCounts& pairs) {
+std::vector<Block> greedy_blocks(int videos, int slots, int k, Rng& rng, PairCounts& pairs) {
   std::vector<int> counts(static_cast<size_t>(videos), 0);
   std::vector<Block> blocks;
   for (int s = 0; s < slots; ++s) {
@@ -76,8 +75,7 @@ std::vector<Block> greedy_blocks(int videos, int slots, int k, detail::Rng& rng,
 
 // Count-preserving polish: swap u in A for v in B (u not in B, v not in A) when that does not
 // raise the sum of squared pair counts (equal moves allowed, to walk plateaus).
-void improve_blocks(std::vector<Block>& blocks, PairCounts& pairs, long iterations,
-                    detail::Rng& rng) {
+void improve_blocks(std::vector<Block>& blocks, PairCounts& pairs, long iterations, Rng& rng) {
   if (blocks.size() < 2) return;
   auto contains = [](const Block& b, int v) { return std::find(b.begin(), b.end(), v) != b.end(); };
   for (long it = 0; it < iterations; ++it) {
@@ -144,7 +142,7 @@ Plan make_plan(const Manifest& manifest, const PlanOptions& options) {
       throw InputError(
           "", 0, "--per-participant",
           "expected 1.." + std::to_string(v) + " (question videos of " + scenarios[si] + ")");
-    detail::Rng rng(detail::stream_seed(options.seed, "plan:" + scenarios[si]));
+    Rng rng(stream_seed(options.seed, "plan:" + scenarios[si]));
     PairCounts pairs(v);
     blocks[si] = greedy_blocks(v, slots_per[si], options.per_participant, rng, pairs);
     improve_blocks(blocks[si], pairs, options.improve_iterations, rng);
