@@ -9,6 +9,7 @@
 #include "pdm/common/csv.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
+#include "pdm/common/stats.h"
 #include "pdm/common/text.h"
 #include "pdm/common/version.h"
 #include "pdm/study/responses.h"
@@ -27,54 +28,6 @@ double dominance(const std::array<double, 4>& v) {
 
 bool complete(const RatingRecord& r) {
   return std::all_of(r.values.begin(), r.values.end(), [](const auto& v) { return v.has_value(); });
-}
-
-// Continued fraction of the incomplete beta function (modified Lentz).
-double beta_fraction(double a, double b, double x) {
-  constexpr double kTiny = 1e-300;
-  double c = 1.0, d = 1.0 - (a + b) * x / (a + 1.0);
-  if (std::abs(d) < kTiny) d = kTiny;
-  d = 1.0 / d;
-  double h = d;
-  for (int m = 1; m <= 300; ++m) {
-    const double m2 = 2.0 * m;
-    double num = m * (b - m) * x / ((a + m2 - 1.0) * (a + m2));
-    d = 1.0 + num * d;
-    c = 1.0 + num / c;
-    if (std::abs(d) < kTiny) d = kTiny;
-    if (std::abs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    h *= d * c;
-    num = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0));
-    d = 1.0 + num * d;
-    c = 1.0 + num / c;
-    if (std::abs(d) < kTiny) d = kTiny;
-    if (std::abs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const double delta = d * c;
-    h *= delta;
-    if (std::abs(delta - 1.0) < 1e-15) break;
-  }
-  return h;
-}
-
-// Regularised incomplete beta I_x(a, b); `y` = 1 - x, passed separately so that x close to 1
-// keeps its precision (small t in the t distribution).
-double incomplete_beta(double a, double b, double x, double y) {
-  if (x <= 0) return 0;
-  if (y <= 0) return 1;
-  const double log_front =
-      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log(y);
-  if (x < (a + 1.0) / (a + b + 2.0)) return std::exp(log_front) * beta_fraction(a, b, x) / a;
-  return 1.0 - std::exp(log_front) * beta_fraction(b, a, y) / b;
-}
-
-double student_t_cdf(double t, double dof) {
-  const double x = dof / (dof + t * t), y = t * t / (dof + t * t);
-  // Lower tail P(T < -|t|) = I_x(dof/2, 1/2) / 2, computed from the smaller side.
-  const double tail = x < 0.5 ? 0.5 * incomplete_beta(dof / 2.0, 0.5, x, y)
-                              : 0.5 * (1.0 - incomplete_beta(0.5, dof / 2.0, y, x));
-  return t >= 0 ? 1.0 - tail : tail;
 }
 
 double mean_of(const std::vector<double>& v) {
@@ -160,13 +113,7 @@ std::string cell(const std::optional<double>& v) {
 }  // namespace
 
 double student_t_quantile(double p, double dof) {
-  if (!(p > 0 && p < 1) || !(dof > 0)) return std::nan("");
-  double lo = -1e3, hi = 1e3;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (student_t_cdf(mid, dof) < p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  return pdm::student_t_quantile(p, dof);
 }
 
 Labels compute_labels(std::span<const VideoInfo> videos, std::span<const RatingRecord> ratings) {
