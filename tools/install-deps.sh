@@ -6,9 +6,10 @@ here=$(cd "$(dirname "$0")" && pwd)
 mapfile -t packages < <(sed 's/#.*//' "$here/debian-packages.txt" | awk 'NF {print $1}')
 
 # The machine image may carry a Node.js build that bundles npm and conflicts with Debian's
-# nodejs/npm packages; keep whatever Node.js is already there.
+# nodejs/npm packages; keep whatever Node.js is already there. A fresh Debian gets both
+# packages (Debian's nodejs has no npm).
 if command -v node >/dev/null && command -v npm >/dev/null; then
-  mapfile -t packages < <(printf '%s\n' "${packages[@]}" | grep -vx 'nodejs')
+  mapfile -t packages < <(printf '%s\n' "${packages[@]}" | grep -vx -e 'nodejs' -e 'npm')
 fi
 
 missing=()
