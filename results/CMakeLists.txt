@@ -19,3 +19,10 @@ target_link_libraries(pdm_results PUBLIC pdm::renderer pdm::scenarios pdm::study
 # not use results/ (DESIGN.md §1).
 target_sources(pdm_results PRIVATE src/navigation_figure.cpp)
 target_link_libraries(pdm_results PUBLIC pdm::navigation)
+
+# `pdm reproduce`: the whole study as resumable stages, and its report (docs/reproduce.md). The
+# navigation demonstrations read scenarios/navigation/*.toml from the source tree.
+target_sources(pdm_results PRIVATE src/reproduce.cpp src/reproduce_report.cpp)
+target_link_libraries(pdm_results PRIVATE pdm::identify pdm::navigation)
+set_source_files_properties(src/reproduce.cpp PROPERTIES
+  COMPILE_DEFINITIONS "PDM_REPRODUCE_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

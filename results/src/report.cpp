@@ -122,6 +122,22 @@ struct Renderer {
     html += "<figure><img alt=\"" + html_escape(f.stem) + "\" src=\"data:image/png;base64," +
             base64(png) + "\"><figcaption>" + html_escape(f.caption) + "</figcaption></figure>\n";
   }
+  void operator()(const Video& v) {
+    md += "[" + v.caption + "](" + v.src + ")\n\n";
+    html += "<figure><video controls preload=\"metadata\" src=\"" + html_escape(v.src) +
+            "\"></video><figcaption>" + html_escape(v.caption) + "</figcaption></figure>\n";
+  }
+  void operator()(const Image& i) {
+    md += "![" + i.caption + "](" + i.src + ")\n\n*" + i.caption + "*\n\n";
+    html += "<figure><img alt=\"" + html_escape(i.src) + "\" src=\"" + html_escape(i.src) +
+            "\"><figcaption>" + html_escape(i.caption) + "</figcaption></figure>\n";
+  }
+  void operator()(const PageLink& l) {
+    md += "[" + l.text + "](" + (l.md_stem.empty() ? l.stem : l.md_stem) + ".md)" +
+          (l.note.empty() ? "" : " " + l.note) + "\n\n";
+    html += "<p><a href=\"" + html_escape(l.stem) + ".html\">" + html_escape(l.text) + "</a>" +
+            (l.note.empty() ? "" : " " + html_escape(l.note)) + "</p>\n";
+  }
 };
 
 }  // namespace
@@ -139,7 +155,8 @@ std::vector<std::filesystem::path> write_report(const Document& doc,
       "980px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\ntable{border-collapse:"
       "collapse;margin:1em 0;font-size:0.92em}\nth,td{border:1px solid #ccc;padding:3px 8px}\n"
       "th{background:#f3f3f3}\ntd.num{text-align:right;font-variant-numeric:tabular-nums}\n"
-      "figure{margin:1.5em 0}\nfigure img{max-width:100%;border:1px solid #ddd}\nfigcaption{"
+      "figure{margin:1.5em 0}\nfigure img{max-width:100%;border:1px solid "
+      "#ddd}\nvideo{max-width:100%}\nfigcaption{"
       "font-size:0.9em;color:#444;margin-top:0.4em}\ncode{background:#f5f5f5;padding:0 3px}\n"
       "</style>\n</head>\n<body>\n<h1>" +
       html_escape(doc.title) + "</h1>\n";

@@ -29,7 +29,26 @@ struct Figure {
   Chart chart;
 };
 
-using Block = std::variant<Heading, Paragraph, Table, Figure>;
+/// A video playable in place: HTML <video controls> with a relative `src`; Markdown: a link.
+struct Video {
+  std::string src;      ///< path relative to the report file, e.g. "../set/videos/PT-01.mp4"
+  std::string caption;  ///< what the video shows
+};
+/// An image file beside the report (e.g. a figure another stage drew), not embedded.
+struct Image {
+  std::string src;      ///< path relative to the report file, e.g. "figures/trajectories_SG.png"
+  std::string caption;  ///< full caption: what is shown, axes, units
+};
+/// A link to another page of the same report, written without extension: Markdown pages link
+/// to <stem>.md, HTML pages to <stem>.html.
+struct PageLink {
+  std::string stem;  ///< e.g. "scenario_PT"
+  std::string text;
+  std::string note;     ///< plain text after the link (may be empty)
+  std::string md_stem;  ///< the Markdown page's stem when it differs from `stem`
+};
+
+using Block = std::variant<Heading, Paragraph, Table, Figure, Video, Image, PageLink>;
 
 struct Document {
   std::string title;
@@ -40,6 +59,9 @@ struct Document {
   void paragraph(std::string text) { blocks.emplace_back(Paragraph{std::move(text)}); }
   void table(Table t) { blocks.emplace_back(std::move(t)); }
   void figure(Figure f) { blocks.emplace_back(std::move(f)); }
+  void video(Video v) { blocks.emplace_back(std::move(v)); }
+  void image(Image i) { blocks.emplace_back(std::move(i)); }
+  void link(PageLink l) { blocks.emplace_back(std::move(l)); }
 };
 
 /// Writes <dir>/<stem>.md, <dir>/<stem>.html and <dir>/figures/<fig>.png|.svg atomically.
