@@ -7,6 +7,7 @@
 
 #include "pdm/common/error.h"
 #include "pdm/common/progress.h"
+#include "pdm/common/random.h"
 #include "pdm/sim/orca.h"
 #include "spatial_index.h"
 
@@ -20,15 +21,15 @@ constexpr std::size_t kPx = 0, kPy = 1, kVx = 2, kVy = 3, kDir = 4, kSpeed = 5, 
 constexpr std::size_t kTheta = 4;
 constexpr std::size_t kMaxCandidates = 40;  // the support's largest max_neighbors
 
-// SplitMix64: a counter-style generator; draws are built from raw 64-bit integers.
+// SplitMix64: a counter-style generator (pdm::mix64 is its output function); draws are built
+// from raw 64-bit integers.
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : state_(seed) {}
   std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
+    const std::uint64_t z = state_;
+    state_ += 0x9E3779B97F4A7C15ULL;
+    return mix64(z);
   }
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
   double normal() {
