@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include "palette.h"
@@ -36,6 +37,40 @@ void keep_heap_for_llvmpipe() {
     mallopt(M_TOP_PAD, 64 << 20);
   });
 }
+
+// Gallium OSMesa shares one framebuffer object (colour and depth textures and the pointer to the
+// user buffer it copies into) between every context whose default framebuffer has the same
+// format and size (osmesa_find_buffer). Two renderers of the same size on two threads then drew
+// into the same textures, and a flush could write into the buffer of a renderer that had just
+// been destroyed, i.e. freed memory reused by the other thread's encoder: the non-reproducible
+// MP4s of issue #3. So each live renderer binds a default framebuffer of its own, 1 x slot
+// pixels with a slot no other live renderer has, and draws only into its own FBOs.
+class FramebufferSlots {
+ public:
+  static int acquire() {
+    std::lock_guard lock(mutex());
+    auto& used = slots();
+    int slot = 1;
+    while (used.count(slot) != 0)
+      ++slot;
+    used.insert(slot);
+    return slot;
+  }
+  static void release(int slot) {
+    std::lock_guard lock(mutex());
+    slots().erase(slot);
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static std::set<int>& slots() {
+    static std::set<int> s;
+    return s;
+  }
+};
 
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
@@ -251,9 +286,11 @@ struct Renderer::Impl {
   RenderSettings settings;
   const Character* character;
   OSMesaContext context = nullptr;
-  std::vector<std::uint8_t> os_buffer;  // OSMesa's default framebuffer (the resolve target)
+  int slot = 0;                         // FramebufferSlots: this context's default framebuffer
+  std::vector<std::uint8_t> os_buffer;  // OSMesa's 1 x slot default framebuffer (never read)
   GLuint program = 0, vao = 0, static_vbo = 0, dynamic_vbo = 0, character_ibo = 0;
-  GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
+  GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;     // drawn into when AA is on
+  GLuint image_fbo = 0, image_colour = 0, image_depth = 0;  // resolve target / drawn into
   GLint u_view_proj = -1, u_light_dir = -1, u_eye = -1, u_ground = -1;
   const RenderScene* static_scene = nullptr;  // scene the static buffer was built for
   std::size_t static_hash = 0;
@@ -283,13 +320,15 @@ struct Renderer::Impl {
                            0};
     context = OSMesaCreateContextAttribs(attribs, nullptr);
     if (context == nullptr) throw RuntimeError("renderer: cannot create an OSMesa core context");
-    os_buffer.resize(static_cast<std::size_t>(s.width) * s.height * 4);
+    slot = FramebufferSlots::acquire();
+    os_buffer.assign(static_cast<std::size_t>(slot) * 4, 0);
     make_current();
     build_program();
     glGenVertexArrays(1, &vao);
     glGenBuffers(1, &static_vbo);
     glGenBuffers(1, &dynamic_vbo);
     glGenBuffers(1, &character_ibo);
+    build_image_fbo(s.msaa_samples == 1);
     if (s.msaa_samples > 1) build_msaa();
   }
 
@@ -305,14 +344,39 @@ struct Renderer::Impl {
       glDeleteRenderbuffers(1, &msaa_colour);
       glDeleteRenderbuffers(1, &msaa_depth);
     }
+    glDeleteFramebuffers(1, &image_fbo);
+    glDeleteRenderbuffers(1, &image_colour);
+    if (image_depth != 0) glDeleteRenderbuffers(1, &image_depth);
     glDeleteProgram(program);
+    glFinish();
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(context);
+    FramebufferSlots::release(slot);
   }
 
   void make_current() {
-    if (!OSMesaMakeCurrent(context, os_buffer.data(), GL_UNSIGNED_BYTE, settings.width,
-                           settings.height))
+    if (!OSMesaMakeCurrent(context, os_buffer.data(), GL_UNSIGNED_BYTE, 1, slot))
       throw RuntimeError("renderer: OSMesaMakeCurrent failed");
+  }
+
+  // The single-sample image the frame is read from: the MSAA resolve target, or (AA off) the
+  // framebuffer drawn into, then with a depth buffer.
+  void build_image_fbo(bool with_depth) {
+    glGenFramebuffers(1, &image_fbo);
+    glGenRenderbuffers(1, &image_colour);
+    glBindRenderbuffer(GL_RENDERBUFFER, image_colour);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, settings.width, settings.height);
+    glBindFramebuffer(GL_FRAMEBUFFER, image_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, image_colour);
+    if (with_depth) {
+      glGenRenderbuffers(1, &image_depth);
+      glBindRenderbuffer(GL_RENDERBUFFER, image_depth);
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, settings.width, settings.height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, image_depth);
+    }
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RuntimeError("renderer: image framebuffer incomplete");
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
 
   void build_program() {
@@ -467,7 +531,7 @@ struct Renderer::Impl {
     const std::size_t disk_vertices =
         plan.agent_count > 0 ? fill_dynamic(scene, plan, frame, disk_first) : 0;
 
-    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);  // 0 when AA is off
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo != 0 ? msaa_fbo : image_fbo);
     glViewport(0, 0, settings.width, settings.height);
     glClearColor(0.72F, 0.78F, 0.84F, 1.0F);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -502,16 +566,18 @@ struct Renderer::Impl {
 
     if (msaa_fbo != 0) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, image_fbo);
       glBlitFramebuffer(0, 0, settings.width, settings.height, 0, 0, settings.width,
                         settings.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, image_fbo);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
     out.width = settings.width;
     out.height = settings.height;
-    out.rgba.resize(os_buffer.size());
+    out.rgba.resize(static_cast<std::size_t>(settings.width) * settings.height * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, settings.width, settings.height, GL_RGBA, GL_UNSIGNED_BYTE, out.rgba.data());
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (const GLenum err = glGetError(); err != GL_NO_ERROR)
       throw RuntimeError("renderer: OpenGL error " + std::to_string(err));
   }

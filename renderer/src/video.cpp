@@ -9,10 +9,14 @@ extern "C" {
 }
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <deque>
+#include <exception>
 #include <mutex>
 #include <system_error>
+#include <thread>
 
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
@@ -153,8 +157,16 @@ void YuvConverter::convert(const Image& image, YuvFrame& out, int x_offset) {
 
 // ---- Mp4Writer ---------------------------------------------------------------------------
 
+// The encoder runs on a thread of its own that does nothing else: x264 (one thread, identical
+// input frames, checked by per-frame hashes) produced different bytes now and then when it ran
+// on the thread that also drives llvmpipe, never on a thread of its own (docs/stimuli.md,
+// "Determinism"). The thread also overlaps encoding with the caller's rendering of the next
+// frame; at most kQueuedFrames frames wait.
 struct Mp4Writer::Impl {
+  static constexpr std::size_t kQueuedFrames = 3;
   std::filesystem::path path, temp;
+  RenderSettings settings;
+  int width = 0, height = 0;
   AVFormatContext* fmt = nullptr;
   AVCodecContext* ctx = nullptr;
   AVStream* stream = nullptr;
@@ -163,13 +175,107 @@ struct Mp4Writer::Impl {
   std::size_t written = 0;
   bool finished = false;
 
-  Impl(const std::filesystem::path& out, int width, int height, const RenderSettings& s)
-      : path(out), temp(temp_path_for(out)) {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<YuvFrame> queue;
+  std::vector<YuvFrame> spare;
+  bool opened = false, closing = false, aborting = false, done = false;
+  std::exception_ptr error;
+  std::thread thread;
+
+  Impl(const std::filesystem::path& out, int w, int h, const RenderSettings& s)
+      : path(out), temp(temp_path_for(out)), settings(s), width(w), height(h) {
     check_even(width, height);
     quiet_libav();
     if (s.fps <= 0 || s.fps > 240) throw InputError("", 0, "fps", "must be in 1..240");
     if (s.crf < 0 || s.crf > 51) throw InputError("", 0, "crf", "must be in 0..51");
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+    thread = std::thread([this] { run(); });
+    std::unique_lock lock(mutex);
+    changed.wait(lock, [&] { return opened || done; });
+    if (error) {
+      lock.unlock();
+      thread.join();
+      release();
+      std::rethrow_exception(error);
+    }
+  }
+
+  ~Impl() {
+    if (thread.joinable()) {
+      {
+        std::lock_guard lock(mutex);
+        closing = aborting = true;
+      }
+      changed.notify_all();
+      thread.join();
+    }
+    release();
+    if (!finished) {
+      std::error_code ec;
+      std::filesystem::remove(temp, ec);
+    }
+  }
+
+  void release() {
+    av_packet_free(&pkt);
+    av_frame_free(&frame);
+    avcodec_free_context(&ctx);
+    if (fmt != nullptr) {
+      if (fmt->pb != nullptr) avio_closep(&fmt->pb);
+      avformat_free_context(fmt);
+      fmt = nullptr;
+    }
+  }
+
+  // ---- on the encoder thread ----
+
+  void run() {
+    try {
+      open();
+      {
+        std::lock_guard lock(mutex);
+        opened = true;
+      }
+      changed.notify_all();
+      for (;;) {
+        YuvFrame next;
+        {
+          std::unique_lock lock(mutex);
+          changed.wait(lock, [&] { return !queue.empty() || closing; });
+          if (aborting) break;
+          if (queue.empty()) break;  // closing and nothing left
+          next = std::move(queue.front());
+          queue.pop_front();
+        }
+        changed.notify_all();
+        encode(next);
+        std::lock_guard lock(mutex);
+        spare.push_back(std::move(next));
+      }
+      bool flush = false;
+      {
+        std::lock_guard lock(mutex);
+        flush = !aborting;
+      }
+      if (flush) {
+        check_av(avcodec_send_frame(ctx, nullptr), "flush encoder");
+        drain();
+        check_av(av_write_trailer(fmt), "write MP4 index");
+        avio_closep(&fmt->pb);
+      }
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      error = std::current_exception();
+    }
+    {
+      std::lock_guard lock(mutex);
+      done = true;
+    }
+    changed.notify_all();
+  }
+
+  void open() {
     const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
     if (codec == nullptr) throw RuntimeError("video: libavcodec was built without libx264");
     check_av(avformat_alloc_output_context2(&fmt, nullptr, "mp4", temp.string().c_str()),
@@ -179,25 +285,25 @@ struct Mp4Writer::Impl {
     ctx->width = width;
     ctx->height = height;
     ctx->pix_fmt = AV_PIX_FMT_YUV420P;
-    ctx->time_base = {1, s.fps};
-    ctx->framerate = {s.fps, 1};
-    ctx->gop_size = 2 * s.fps;
+    ctx->time_base = {1, settings.fps};
+    ctx->framerate = {settings.fps, 1};
+    ctx->gop_size = 2 * settings.fps;
     ctx->color_range = AVCOL_RANGE_MPEG;
     ctx->colorspace = AVCOL_SPC_BT709;
     ctx->color_primaries = AVCOL_PRI_BT709;
     ctx->color_trc = AVCOL_TRC_BT709;
-    ctx->thread_count = std::max(1, s.encoder_threads);
+    ctx->thread_count = std::max(1, settings.encoder_threads);
     if ((fmt->oformat->flags & AVFMT_GLOBALHEADER) != 0) ctx->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     AVDictionary* opts = nullptr;
-    av_dict_set(&opts, "preset", s.preset.c_str(), 0);
-    av_dict_set(&opts, "crf", std::to_string(s.crf).c_str(), 0);
+    av_dict_set(&opts, "preset", settings.preset.c_str(), 0);
+    av_dict_set(&opts, "crf", std::to_string(settings.crf).c_str(), 0);
     av_dict_set(&opts, "profile", "high", 0);
     const int open = avcodec_open2(ctx, codec, &opts);
     av_dict_free(&opts);
     if (open < 0)
       throw InputError("", 0, "preset",
-                       "x264 rejected preset '" + s.preset + "' or crf " + std::to_string(s.crf) +
-                           ": " + av_error(open));
+                       "x264 rejected preset '" + settings.preset + "' or crf " +
+                           std::to_string(settings.crf) + ": " + av_error(open));
     stream = avformat_new_stream(fmt, nullptr);
     check_av(avcodec_parameters_from_context(stream->codecpar, ctx), "stream parameters");
     stream->time_base = ctx->time_base;
@@ -218,20 +324,6 @@ struct Mp4Writer::Impl {
     pkt = av_packet_alloc();
   }
 
-  ~Impl() {
-    av_packet_free(&pkt);
-    av_frame_free(&frame);
-    avcodec_free_context(&ctx);
-    if (fmt != nullptr) {
-      if (fmt->pb != nullptr) avio_closep(&fmt->pb);
-      avformat_free_context(fmt);
-    }
-    if (!finished) {
-      std::error_code ec;
-      std::filesystem::remove(temp, ec);
-    }
-  }
-
   void drain() {
     for (;;) {
       const int r = avcodec_receive_packet(ctx, pkt);
@@ -243,10 +335,7 @@ struct Mp4Writer::Impl {
     }
   }
 
-  void write(const YuvFrame& in) {
-    if (finished) throw RuntimeError("video: write after finish");
-    if (in.width != ctx->width || in.height != ctx->height)
-      throw RuntimeError("video: frame size differs from the video's");
+  void encode(const YuvFrame& in) {
     check_av(av_frame_make_writable(frame), "frame buffer");
     const std::uint8_t* planes[3] = {in.y(), in.u(), in.v()};
     for (int p = 0; p < 3; ++p) {
@@ -255,17 +344,47 @@ struct Mp4Writer::Impl {
         std::memcpy(frame->data[p] + static_cast<std::ptrdiff_t>(r) * frame->linesize[p],
                     planes[p] + static_cast<std::ptrdiff_t>(r) * w, static_cast<std::size_t>(w));
     }
-    frame->pts = static_cast<std::int64_t>(written++);
+    frame->pts = frame_pts++;
     check_av(avcodec_send_frame(ctx, frame), "encode");
     drain();
+  }
+  std::int64_t frame_pts = 0;
+
+  // ---- on the caller's thread ----
+
+  void write(const YuvFrame& in) {
+    if (finished) throw RuntimeError("video: write after finish");
+    if (in.width != width || in.height != height)
+      throw RuntimeError("video: frame size differs from the video's");
+    std::unique_lock lock(mutex);
+    changed.wait(lock, [&] { return queue.size() < kQueuedFrames || done; });
+    if (error) std::rethrow_exception(error);
+    if (done) throw RuntimeError("video: encoder stopped");
+    YuvFrame copy;
+    if (!spare.empty()) {
+      copy = std::move(spare.back());
+      spare.pop_back();
+    }
+    lock.unlock();
+    copy.width = in.width;
+    copy.height = in.height;
+    copy.data.assign(in.data.begin(), in.data.end());
+    lock.lock();
+    queue.push_back(std::move(copy));
+    ++written;
+    lock.unlock();
+    changed.notify_all();
   }
 
   void finish() {
     if (finished) return;
-    check_av(avcodec_send_frame(ctx, nullptr), "flush encoder");
-    drain();
-    check_av(av_write_trailer(fmt), "write MP4 index");
-    avio_closep(&fmt->pb);
+    {
+      std::lock_guard lock(mutex);
+      closing = true;
+    }
+    changed.notify_all();
+    thread.join();
+    if (error) std::rethrow_exception(error);
     std::error_code ec;
     std::filesystem::rename(temp, path, ec);
     if (ec)

@@ -3,6 +3,7 @@
 // the one-line errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -53,15 +54,6 @@ results::StimulusBuildOptions tiny_options(const fs::path& set, int jobs) {
   return o;
 }
 
-// The manifest without the MP4 hashes: the renderer's MP4 bytes are not yet reproducible for the
-// standing group (docs/stimuli.md "Known problem"); everything else must be identical.
-std::string manifest_without_video_hashes(const fs::path& set) {
-  study::Manifest m = study::read_manifest(set);
-  for (auto& e : m.entries)
-    e.video_sha256.reset();
-  return study::manifest_json_text(m);
-}
-
 std::map<std::string, std::string> hashes_under(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& f : fs::recursive_directory_iterator(dir))
@@ -75,6 +67,26 @@ std::string run_command(const std::string& cmd) {
   std::array<char, 256> buf{};
   while (pipe && std::fgets(buf.data(), buf.size(), pipe.get()))
     out += buf.data();
+  return out;
+}
+
+// MD5 of every decoded frame of every video (ffmpeg's framemd5 muxer), one line per frame;
+// empty when ffmpeg is not installed.
+std::map<std::string, std::string> decoded_frame_hashes(const fs::path& set) {
+  std::map<std::string, std::string> out;
+  if (run_command("command -v ffmpeg").empty()) return out;
+  for (const auto& e : study::read_manifest(set).entries) {
+    const std::string lines =
+        run_command("ffmpeg -v error -i '" + (set / e.video).string() + "' -f framemd5 -");
+    std::string frames;  // drop the header comments (they name the software version)
+    std::size_t at = 0;
+    while (at < lines.size()) {
+      const std::size_t end = std::min(lines.find('\n', at), lines.size());
+      if (lines[at] != '#') frames += lines.substr(at, end - at + 1);
+      at = end + 1;
+    }
+    out[e.id] = frames;
+  }
   return out;
 }
 
@@ -109,14 +121,24 @@ TEST(StimuliBuild, BuildsRerunSkipsAndFreshBuildIsIdentical) {
   EXPECT_EQ(rerun.skipped, 6U);
   EXPECT_EQ(read_file(a / "manifest.json"), manifest_a);
 
-  // A fresh folder: same manifest bytes, videos, trajectories and frames.
-  const fs::path b = designed_set(root / "b");
-  auto ob = tiny_options(b, 1);
-  ob.frames = true;
-  results::build_stimuli(ob);
-  EXPECT_EQ(manifest_without_video_hashes(b), manifest_without_video_hashes(a));
-  for (const char* sub : {"trajectories", "frames", "analysis"})
-    EXPECT_EQ(hashes_under(b / sub), hashes_under(a / sub)) << sub;
+  // A fresh folder built with two jobs (and a third folder with two jobs again): the same
+  // manifest bytes, including every video_sha256, the same video bytes, decoded frames,
+  // trajectories, PNG frames and analyses.
+  const auto decoded_a = decoded_frame_hashes(a);
+  for (const char* name : {"b", "c"}) {
+    const fs::path b = designed_set(root / name);
+    auto ob = tiny_options(b, 2);
+    ob.frames = true;
+    results::build_stimuli(ob);
+    EXPECT_EQ(read_file(b / "manifest.json"), manifest_a) << name;
+    EXPECT_EQ(read_file(b / "manifest.csv"), read_file(a / "manifest.csv")) << name;
+    for (const char* sub : {"videos", "trajectories", "frames", "analysis"})
+      EXPECT_EQ(hashes_under(b / sub), hashes_under(a / sub)) << name << " " << sub;
+    const auto decoded_b = decoded_frame_hashes(b);
+    EXPECT_EQ(decoded_b, decoded_a) << name;
+    for (const auto& [id, frames] : decoded_b)
+      EXPECT_GT(std::count(frames.begin(), frames.end(), '\n'), 50) << id;
+  }
   EXPECT_GT(hashes_under(a / "frames").size(), 6U * 50U);
 }
 
@@ -146,7 +168,8 @@ TEST(StimuliBuild, ShardedBuildAndMergeEqualTheSingleBuild) {
   const auto merged = results::merge_stimuli(sharded);
   EXPECT_EQ(merged.entries, 6U);
   EXPECT_EQ(merged.shard_files, 2U);
-  EXPECT_EQ(manifest_without_video_hashes(sharded), manifest_without_video_hashes(single));
+  EXPECT_EQ(read_file(sharded / "manifest.json"), read_file(single / "manifest.json"));
+  EXPECT_EQ(hashes_under(sharded / "videos"), hashes_under(single / "videos"));
   EXPECT_EQ(hashes_under(sharded / "trajectories"), hashes_under(single / "trajectories"));
   // Every merged hash is the hash of the file beside it.
   for (const auto& e : study::read_manifest(sharded).entries)
@@ -186,7 +209,7 @@ TEST(StimuliBuild, Mp4StreamIsH264Yuv420p30FpsWithTheRunsFrames) {
 TEST(StimuliBuild, InterruptedBuildResumesWithOnlyTheMissingVideo) {
   const fs::path set = designed_set(testing::temp_dir() / "set");
   results::build_stimuli(tiny_options(set, 1));
-  const std::string manifest = manifest_without_video_hashes(set);
+  const std::string manifest = read_file(set / "manifest.json");
   const auto m = study::read_manifest(set);
   const auto& victim = *m.questions("narrow_exit").back();
   const std::string original = sha256_file(set / victim.video);
@@ -204,14 +227,11 @@ TEST(StimuliBuild, InterruptedBuildResumesWithOnlyTheMissingVideo) {
   const auto s = results::build_stimuli(tiny_options(set, 1));
   EXPECT_EQ(s.built, 1U);
   EXPECT_EQ(s.skipped, 5U);
-  EXPECT_EQ(manifest_without_video_hashes(set), manifest);
-  // The rebuilt video is recorded with its own hash (its bytes may differ from `original`:
-  // docs/stimuli.md "Known problem"); the other five kept theirs.
-  for (const auto& e : study::read_manifest(set).entries) {
+  // The rebuilt video has the bytes of the original; the merged manifest is the same.
+  EXPECT_EQ(read_file(set / "manifest.json"), manifest);
+  EXPECT_EQ(sha256_file(set / victim.video), original);
+  for (const auto& e : study::read_manifest(set).entries)
     EXPECT_EQ(e.video_sha256.value_or(""), sha256_file(set / e.video)) << e.id;
-    if (e.id != victim.id) EXPECT_EQ(e.video_sha256, m.find(e.id)->video_sha256) << e.id;
-  }
-  (void)original;
 }
 
 std::string one_line_error(const results::StimulusBuildOptions& o) {
