@@ -102,7 +102,7 @@ struct ValidationRun {
   double min_interaction_s = 0, median_interaction_s = 0;
 };
 
-ValidationRun run_validation(double noise_m, std::uint64_t seed) {
+ValidationRun run_validation(double noise_m, std::uint64_t seed, bool orca_kinematics = false) {
   SyntheticCrowdSettings crowd_settings;
   crowd_settings.noise_m = noise_m;
   crowd_settings.seed = seed;
@@ -111,7 +111,8 @@ ValidationRun run_validation(double noise_m, std::uint64_t seed) {
   settings.measurement_noise_m = noise_m;
   settings.seed = seed;
   // For comparing with the first version's kinematics (docs/identify.md).
-  settings.orca_kinematics = std::getenv("PDM_IDENTIFY_ORCA_KINEMATICS") != nullptr;
+  settings.orca_kinematics =
+      orca_kinematics || std::getenv("PDM_IDENTIFY_ORCA_KINEMATICS") != nullptr;
   const auto model = regression::paper_model();
   const IdentifyResult result = identify_tracks(crowd.tracks, model, settings);
   ValidationRun run{score(crowd, result, model, 0.0),
@@ -172,6 +173,23 @@ TEST(Validation, SyntheticCrowdHighNoise) {
     print_run("0.15", seed, run);
     EXPECT_LT(run.all.mae[4], 0.25);
   }
+}
+
+// The default kinematics (EAKF members walking at their preferred velocity) against the first
+// version's (members also moving with ORCA): the preferred speed of the agents interacting
+// >= 10 s is recovered more often (docs/identify.md, Method 1: 87.4 % against 79.7 % over ten
+// seeds at sigma 0.05 m).
+TEST(Validation, WalkingKinematicsRecoverSpeedBetterThanOrcaKinematics) {
+  double walking = 0, orca = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    walking += run_validation(0.05, seed).interacting.speed_within_01 / 3.0;
+    orca += run_validation(0.05, seed, true).interacting.speed_within_01 / 3.0;
+  }
+  std::printf(
+      "speed within 0.1 m/s (interacting >= 10 s, seeds 1-3): walking kinematics %.1f %%, "
+      "ORCA kinematics %.1f %%\n",
+      100 * walking, 100 * orca);
+  EXPECT_GT(walking, orca + 0.03);
 }
 
 // Oracle bound on the planning horizon. Everything but tau is given exactly: noise-free states
