@@ -83,6 +83,11 @@ void register_navigate(CLI::App& app) {
                   "second update)")
       ->default_val(4.0)
       ->check(CLI::Range(0.0, 3600.0));
+  cmd->add_option("--guide-lookahead", opt->settings.guide_lookahead_m,
+                  "robots follow the straight start-goal segment by pure pursuit with this "
+                  "look-ahead, m; 0 = head straight for the goal")
+      ->default_val(2.0)
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--threads", opt->settings.threads,
                   "runs in parallel (results do not depend on it)")
       ->default_val(1);

@@ -59,6 +59,9 @@ void validate(const CrowdSettings& s) {
   check(std::isfinite(s.body_radius_m) && s.body_radius_m >= 0.0 && s.body_radius_m <= 2.0,
         "body_radius", "a radius in [0, 2] m (0 = the scenario's)");
   check(s.threads >= 1 && s.threads <= 256, "threads", "an integer in [1, 256]");
+  check(std::isfinite(s.guide_lookahead_m) && s.guide_lookahead_m >= 0.0 &&
+            s.guide_lookahead_m <= 100.0,
+        "guide_lookahead", "a distance in [0, 100] m (0 = head straight for the goal)");
   check(std::isfinite(s.robot_max_speed_mps) && s.robot_max_speed_mps > 0.0, "robot_max_speed",
         "a speed > 0");
   for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
@@ -139,6 +142,17 @@ double segment_distance(sim::Vec2 p, sim::Vec2 a, sim::Vec2 b) {
           ? std::clamp(((double(p.x) - a.x) * dx + (double(p.y) - a.y) * dy) / len2, 0.0, 1.0)
           : 0.0;
   return std::hypot(double(p.x) - (a.x + t * dx), double(p.y) - (a.y + t * dy));
+}
+
+// Pure pursuit on the straight start-goal segment (the robot's global plan): the point
+// `lookahead_m` further along the segment than the robot's projection onto it, the goal at the end.
+sim::Vec2 guide_point(sim::Vec2 p, sim::Vec2 a, sim::Vec2 b, double lookahead_m) {
+  const double dx = double(b.x) - a.x, dy = double(b.y) - a.y;
+  const double len = std::hypot(dx, dy);
+  if (len < 1e-9) return b;
+  const double along = ((double(p.x) - a.x) * dx + (double(p.y) - a.y) * dy) / len;
+  const double t = std::clamp(along + lookahead_m, 0.0, len) / len;
+  return {static_cast<float>(a.x + t * dx), static_cast<float>(a.y + t * dy)};
 }
 
 CrowdRun run_one(const scenarios::Scenario& sc, const Layout& layout, const CrowdSettings& s,
@@ -229,6 +243,12 @@ CrowdRun run_one(const scenarios::Scenario& sc, const Layout& layout, const Crow
     std::vector<sim::Vec2> before(nr);
     for (std::size_t j = 0; j < nr; ++j)
       before[j] = world.position(ids[layout.robots[j]]);
+    if (s.guide_lookahead_m > 0.0)
+      for (std::size_t j = 0; j < nr; ++j)
+        if (!m[j].reached_goal)
+          world.set_goal(ids[layout.robots[j]],
+                         guide_point(before[j], sc.agents[layout.robots[j]].start,
+                                     *sc.agents[layout.robots[j]].goal, s.guide_lookahead_m));
     world.step();
     const double t = step * static_cast<double>(dt);
     bool all_done = true;

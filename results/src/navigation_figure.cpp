@@ -183,7 +183,7 @@ void colour_bar(cairo_t* cr, double x, double top, double height) {
     cairo_stroke(cr);
     text(cr, format_fixed(d, 2), x + 23, y, 11, 0.0, 0.5);
   }
-  text(cr, "dominance d (PDM; 0 submissive, 1 dominant)", x + 62, top + 0.5 * height, 13, 0.5, 0.0,
+  text(cr, "dominance d (0 submissive, 1 dominant)", x + 56, top + 0.5 * height, 13, 0.5, 0.0,
        -kPi / 2);
 }
 
@@ -259,7 +259,7 @@ double robot_dominance_at(const navigation::CrowdRun& run, int robot, double t, 
 }
 
 constexpr int kCrowdWidthPx = 1000;
-constexpr double kCrowdLeftPx = 70, kCrowdRightPx = 130, kCrowdTopPx = 16;
+constexpr double kCrowdLeftPx = 70, kCrowdRightPx = 140, kCrowdTopPx = 16;
 
 }  // namespace
 
@@ -372,12 +372,15 @@ std::string render_crowd_figure(const CrowdSummary& summary, ImageFormat format)
         set(cr, {0, 0, 0});
         cairo_set_line_width(cr, 1);
         cairo_stroke(cr);
-        if (robot) {
-          set(cr, {0, 0, 0});
-          text(cr, "robot", panel.px(last[0]) + 9, panel.py(last[1]) - 9, 12, 0.0, 1.0);
-        }
       }
     panel.unclip();
+    set(cr, {0, 0, 0});
+    for (std::size_t i = 0; i < n; ++i)
+      if (i < run.is_robot.size() && run.is_robot[i]) {
+        const auto& last = run.frames.back()[i];
+        const double x = std::min(panel.px(last[0]) + 6, left + used_w - 40);
+        text(cr, "robot", x, panel.py(last[1]) - 9, 12, 0.0, 1.0);
+      }
     colour_bar(cr, left + used_w + 18, kCrowdTopPx, plot_h);
     draw_caption(cr, lines, 20, kCrowdTopPx + plot_h + 46);
   });

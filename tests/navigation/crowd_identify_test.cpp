@@ -2,6 +2,7 @@
 // on noisy tracks. 100 seeded runs per demonstration scenario.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -21,12 +22,15 @@ void acceptance(const std::string& name) {
   // No body overlap with any pedestrian in any run.
   EXPECT_EQ(summary.collision_rate, 0.0) << name;
   EXPECT_GT(summary.min_distance_min_m, 2.0 * 0.25) << name;
-  // The robot's dominance follows the d_des it estimates (exact up to reachability) ...
-  EXPECT_LT(summary.gap_estimated_mean, 0.05) << name;
+  // The robot's dominance follows the d_des it is given exactly (the QP) when reachable ...
+  EXPECT_LT(summary.gap_estimated_mean,
+            1e-9 + 0.05 * summary.unreachable_updates / std::max(1, summary.updates))
+      << name;
+  EXPECT_GT(summary.updates, 100 * 2) << name;
   // ... and d_des from the estimates is close to the one from the true dominance (a loose bound:
   // this measures the estimator's error, reported in docs/navigation.md).
   EXPECT_LT(summary.gap_true_mean, 0.2) << name;
-  EXPECT_GE(summary.success_rate, 0.9) << name;
+  EXPECT_GE(summary.success_rate, 0.95) << name;
   std::printf("%s: success %.3f collision %.3f min distance %.3f m gap(est) %.4f gap(true) %.4f\n",
               name.c_str(), summary.success_rate, summary.collision_rate,
               summary.min_distance_min_m, summary.gap_estimated_mean, summary.gap_true_mean);

@@ -100,6 +100,9 @@ TEST(Crowd, BadInputsGiveClearMessages) {
   s.update_every_s = 0.0;
   EXPECT_THROW(run_crowd(demo("robot_crossing"), s, constant(0.5)), InputError);
   s.update_every_s = 2.0;
+  s.guide_lookahead_m = -1.0;
+  EXPECT_THROW(run_crowd(demo("robot_crossing"), s, constant(0.5)), InputError);
+  s.guide_lookahead_m = 2.0;
   EXPECT_THROW(run_crowd(pdm::testing::temp_dir() / "missing.toml", s, constant(0.5)), InputError);
   const auto bad = pdm::testing::temp_dir() / "bad.toml";
   std::ofstream(bad) << "format = \"pdmkit-scenario\"\nformat_version = 1\nname = 3\n";

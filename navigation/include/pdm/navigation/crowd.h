@@ -40,6 +40,10 @@ struct CrowdSettings {
   double settle_s = 4.0;
   double body_radius_m = 0.0;        ///< 0: the scenario's body radius
   double robot_max_speed_mps = 1.5;  ///< the robots' hard speed limit
+  /// Robots follow their global plan, the straight start-goal segment, by pure pursuit with this
+  /// look-ahead (m), instead of heading for the goal from wherever the crowd pushed them; a robot
+  /// shoved out of a corridor's mouth returns to the corridor. 0 = head straight for the goal.
+  double guide_lookahead_m = 2.0;
   RobotProfile robot = default_robot_profile();
   DominanceCoefficients model;
   DesiredDominanceWeighting weighting;
