@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "pdm/renderer/video.h"
 
@@ -71,6 +72,7 @@ void BM_RenderHalf(benchmark::State& state) {
   s.msaa_samples = static_cast<int>(state.range(2));
   const auto plan = plan_animation(crowd().scene, crowd().trajectory, character(), 30);
   Renderer renderer(s, character());
+  renderer.set_full_redraw(state.range(3) != 0);
   Image image;
   std::size_t f = 0;
   for (auto _ : state) {
@@ -82,11 +84,13 @@ void BM_RenderHalf(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderHalf)
-    ->ArgNames({"w", "h", "msaa"})
-    ->Args({960, 540, 4})
-    ->Args({960, 540, 1})
-    ->Args({1280, 720, 4})
-    ->Args({1280, 720, 1})
+    ->ArgNames({"w", "h", "msaa", "full"})
+    ->Args({960, 540, 4, 0})
+    ->Args({960, 540, 4, 1})
+    ->Args({960, 540, 1, 0})
+    ->Args({960, 540, 1, 1})
+    ->Args({1280, 720, 4, 0})
+    ->Args({1280, 720, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime();
@@ -156,6 +160,50 @@ void BM_StimulusFrame(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_StimulusFrame)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Iterations(2);
+
+// The whole-set estimate as `pdm stimuli build --jobs 2` runs it: two question videos rendered
+// and encoded at once (each with its own renderer and encoder thread), 5 s each per iteration.
+// set_min = minutes for the 31,200-frame default set at this aggregate rate (the 4 reference
+// halves, simulation and PNG-free bookkeeping are not included; they are about 4 % of frames).
+void BM_StimulusSetTwoJobs(benchmark::State& state) {
+  RenderSettings s;
+  sim::Trajectory traj = crowd().trajectory;
+  const std::size_t n = 150;
+  traj.times_s.resize(n);
+  traj.positions.resize(n * 41);
+  traj.velocities.resize(n * 41);
+  const FrameSequence reference = render_sequence(crowd().scene, traj, s, &character());
+  const auto dir = std::filesystem::temp_directory_path();
+  StimulusOptions options;
+  options.character = &character();
+  options.progress = false;
+  std::size_t frames = 0;
+  for (auto _ : state) {
+    std::size_t other = 0;
+    std::thread job([&] {
+      other =
+          render_stimulus(crowd().scene, traj, reference, s, dir / "pdm_bench_job2.mp4", options)
+              .frame_count;
+    });
+    frames +=
+        render_stimulus(crowd().scene, traj, reference, s, dir / "pdm_bench_job1.mp4", options)
+            .frame_count;
+    job.join();
+    frames += other;
+  }
+  std::filesystem::remove(dir / "pdm_bench_job1.mp4");
+  std::filesystem::remove(dir / "pdm_bench_job2.mp4");
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["set_min"] =
+      benchmark::Counter(static_cast<double>(frames) * 60.0 / kSetFrames,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_StimulusSetTwoJobs)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime()

@@ -298,6 +298,11 @@ struct Renderer::Impl {
   std::size_t index_agents = 0;
   SkinnedVertices skinned;
   std::vector<float> dynamic;
+  bool full_redraw = false;              // every frame drawn whole (tests compare)
+  std::vector<std::uint8_t> background;  // static scene alone, RGBA bottom-up
+  std::size_t background_key_ = 0;       // scene + camera it was drawn for
+  std::vector<std::uint8_t> patch;       // the agents' rectangle of the current frame
+  std::array<int, 4> last_rect{0, 0, 0, 0};
 
   Impl(const RenderSettings& s, const Character& c) : settings(s), character(&c) {
     if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
@@ -519,20 +524,42 @@ struct Renderer::Impl {
       glEnableVertexAttribArray(i);
   }
 
-  void render(const RenderScene& scene, const AnimationPlan& plan, std::size_t frame, Image& out) {
-    if (plan.agent_count != scene.agents.size())
-      throw InputError("", 0, "agents", "animation plan and render scene differ in agent count");
-    if (frame >= plan.frame_count() && plan.agent_count > 0)
-      throw InputError("", 0, "frame", "beyond the end of the animation");
-    make_current();
-    upload_static(scene);
-    upload_indices(plan.agent_count);
-    std::size_t disk_first = 0;
-    const std::size_t disk_vertices =
-        plan.agent_count > 0 ? fill_dynamic(scene, plan, frame, disk_first) : 0;
+  // Pixel rectangle (x0, y0, x1, y1; GL rows from the bottom) that holds every projected agent
+  // and disk vertex, 2 px margin. A triangle whose vertices are all in front of the camera
+  // projects inside their hull, so nothing an agent covers lies outside. Full frame when a
+  // vertex is behind the near plane.
+  std::array<int, 4> agents_rect(const Eigen::Matrix4f& vp) const {
+    const int w = settings.width, h = settings.height;
+    if (dynamic.empty()) return {0, 0, 0, 0};
+    float x0 = 1e30F, y0 = 1e30F, x1 = -1e30F, y1 = -1e30F;
+    for (std::size_t i = 0; i + 2 < dynamic.size(); i += kFloatsPerVertex) {
+      const Eigen::Vector4f c = vp * Eigen::Vector4f(dynamic[i], dynamic[i + 1], dynamic[i + 2], 1);
+      if (c.w() < 0.11F) return {0, 0, w, h};
+      const float px = (c.x() / c.w() * 0.5F + 0.5F) * static_cast<float>(w);
+      const float py = (c.y() / c.w() * 0.5F + 0.5F) * static_cast<float>(h);
+      x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
+    }
+    constexpr float kMarginPx = 2.0F;
+    const auto clampi = [](float v, int hi) {
+      return static_cast<int>(std::clamp(v, 0.0F, static_cast<float>(hi)));
+    };
+    const std::array<int, 4> r{
+        clampi(std::floor(x0 - kMarginPx), w), clampi(std::floor(y0 - kMarginPx), h),
+        clampi(std::ceil(x1 + kMarginPx), w), clampi(std::ceil(y1 + kMarginPx), h)};
+    if (r[2] <= r[0] || r[3] <= r[1]) return {0, 0, 0, 0};
+    return r;
+  }
 
+  // Draws the static scene, and the agents when `agents`, inside `rect` only, resolves it and
+  // reads it into `pixels` (rows of rect width, bottom-up).
+  void draw_pass(const RenderScene& scene, const std::array<int, 4>& rect, bool agents,
+                 std::size_t disk_first, std::size_t disk_vertices, std::size_t agent_count,
+                 std::vector<std::uint8_t>& pixels) {
+    const int rw = rect[2] - rect[0], rh = rect[3] - rect[1];
     glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo != 0 ? msaa_fbo : image_fbo);
     glViewport(0, 0, settings.width, settings.height);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(rect[0], rect[1], rw, rh);
     glClearColor(0.72F, 0.78F, 0.84F, 1.0F);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
@@ -549,7 +576,7 @@ struct Renderer::Impl {
     glUniform1i(u_ground, 0);
     if (wall_vertices > 0) glDrawArrays(GL_TRIANGLES, ground_vertices, wall_vertices);
 
-    if (!dynamic.empty() && plan.agent_count > 0) {
+    if (agents && !dynamic.empty() && agent_count > 0) {
       glBindBuffer(GL_ARRAY_BUFFER, dynamic_vbo);
       glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(dynamic.size() * sizeof(float)),
                    dynamic.data(), GL_STREAM_DRAW);
@@ -558,8 +585,7 @@ struct Renderer::Impl {
       if (disk_vertices > 0)
         glDrawArrays(GL_TRIANGLES, static_cast<GLint>(disk_first),
                      static_cast<GLsizei>(disk_vertices));
-      glDrawElements(GL_TRIANGLES,
-                     static_cast<GLsizei>(character->indices().size() * plan.agent_count),
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(character->indices().size() * agent_count),
                      GL_UNSIGNED_INT, nullptr);
     }
     glBindVertexArray(0);
@@ -567,28 +593,84 @@ struct Renderer::Impl {
     if (msaa_fbo != 0) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo);
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, image_fbo);
-      glBlitFramebuffer(0, 0, settings.width, settings.height, 0, 0, settings.width,
-                        settings.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBlitFramebuffer(rect[0], rect[1], rect[2], rect[3], rect[0], rect[1], rect[2], rect[3],
+                        GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
+    glDisable(GL_SCISSOR_TEST);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, image_fbo);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
-    out.width = settings.width;
-    out.height = settings.height;
-    out.rgba.resize(static_cast<std::size_t>(settings.width) * settings.height * 4);
+    pixels.resize(static_cast<std::size_t>(rw) * rh * 4);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, settings.width, settings.height, GL_RGBA, GL_UNSIGNED_BYTE, out.rgba.data());
+    glReadPixels(rect[0], rect[1], rw, rh, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+
+  // The camera is fixed and the ground and walls do not move, so the static scene is drawn once
+  // (the background) and each frame redraws only the rectangle the agents cover: llvmpipe's
+  // cost is mostly fill (MSAA clear, per-sample depth, ground shading, resolve), which then
+  // scales with that rectangle instead of the frame. Pixels are the same as a full redraw
+  // (rasterisation does not depend on the scissor; tested).
+  void render(const RenderScene& scene, const AnimationPlan& plan, std::size_t frame, Image& out) {
+    if (plan.agent_count != scene.agents.size())
+      throw InputError("", 0, "agents", "animation plan and render scene differ in agent count");
+    if (frame >= plan.frame_count() && plan.agent_count > 0)
+      throw InputError("", 0, "frame", "beyond the end of the animation");
+    make_current();
+    upload_static(scene);
+    upload_indices(plan.agent_count);
+    std::size_t disk_first = 0;
+    const std::size_t disk_vertices =
+        plan.agent_count > 0 ? fill_dynamic(scene, plan, frame, disk_first) : 0;
+    if (plan.agent_count == 0) dynamic.clear();
+    const int w = settings.width, h = settings.height;
+    const std::array<int, 4> full{0, 0, w, h};
+
+    out.width = w;
+    out.height = h;
+    if (full_redraw) {
+      draw_pass(scene, full, true, disk_first, disk_vertices, plan.agent_count, out.rgba);
+    } else {
+      const std::size_t key = background_key(scene);
+      if (background.empty() || key != background_key_) {
+        draw_pass(scene, full, false, 0, 0, 0, background);
+        background_key_ = key;
+      }
+      out.rgba = background;
+      const auto rect = agents_rect(view_proj(scene.camera));
+      if (rect[2] > rect[0]) {
+        draw_pass(scene, rect, true, disk_first, disk_vertices, plan.agent_count, patch);
+        const std::size_t row_bytes = static_cast<std::size_t>(rect[2] - rect[0]) * 4;
+        for (int r = rect[1]; r < rect[3]; ++r)
+          std::memcpy(out.rgba.data() + (static_cast<std::size_t>(r) * w + rect[0]) * 4,
+                      patch.data() + static_cast<std::size_t>(r - rect[1]) * row_bytes, row_bytes);
+      }
+      last_rect = rect;
+    }
     if (const GLenum err = glGetError(); err != GL_NO_ERROR)
       throw RuntimeError("renderer: OpenGL error " + std::to_string(err));
   }
 
-  void set_camera(const Camera& cam) {
+  std::size_t background_key(const RenderScene& scene) const {
+    std::size_t k = scene_hash(scene);
+    for (const float v : {scene.camera.eye_m[0], scene.camera.eye_m[1], scene.camera.eye_m[2],
+                          scene.camera.target_m[0], scene.camera.target_m[1],
+                          scene.camera.target_m[2], scene.camera.vertical_fov_deg})
+      k = k * 1000003U ^ std::hash<float>{}(v);
+    return k;
+  }
+
+  Eigen::Matrix4f view_proj(const Camera& cam) const {
     const Vec3f eye = to_gl(cam.eye_m[0], cam.eye_m[1], cam.eye_m[2]);
     const Vec3f target = to_gl(cam.target_m[0], cam.target_m[1], cam.target_m[2]);
     const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-    const Eigen::Matrix4f vp = perspective(cam.vertical_fov_deg * static_cast<float>(M_PI) / 180.0F,
-                                           aspect, 0.1F, 500.0F) *
-                               look_at(eye, target, Vec3f(0, 1, 0));
+    return perspective(cam.vertical_fov_deg * static_cast<float>(M_PI) / 180.0F, aspect, 0.1F,
+                       500.0F) *
+           look_at(eye, target, Vec3f(0, 1, 0));
+  }
+
+  void set_camera(const Camera& cam) {
+    const Vec3f eye = to_gl(cam.eye_m[0], cam.eye_m[1], cam.eye_m[2]);
+    const Eigen::Matrix4f vp = view_proj(cam);
     glUniformMatrix4fv(u_view_proj, 1, GL_FALSE, vp.data());  // Eigen is column-major like GL
     const Vec3f light = Vec3f(0.35F, 0.85F, 0.40F).normalized();
     glUniform3f(u_light_dir, light.x(), light.y(), light.z());
@@ -605,6 +687,10 @@ Renderer::~Renderer() = default;
 void Renderer::render(const RenderScene& scene, const AnimationPlan& plan, std::size_t frame,
                       Image& out) {
   impl_->render(scene, plan, frame, out);
+}
+
+void Renderer::set_full_redraw(bool on) {
+  impl_->full_redraw = on;
 }
 
 std::string Renderer::gl_description() const {

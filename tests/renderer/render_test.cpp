@@ -131,6 +131,33 @@ TEST_F(RenderTest, SameInputsGivePixelIdenticalFrames) {
   EXPECT_EQ(a.rgba, c.rgba);
 }
 
+// Each frame redraws only the agents' screen rectangle over a background drawn once; the pixels
+// must be those of drawing the whole frame, with and without MSAA, in every frame (agents
+// entering, crossing and leaving the rectangle) and after the scene's camera changes.
+TEST_F(RenderTest, AgentRectangleRedrawEqualsFullRedraw) {
+  const auto plan = plan_animation(scene, testing::three_agents(40), character, 30);
+  for (const int msaa : {4, 1}) {
+    settings.msaa_samples = msaa;
+    Renderer partial(settings, character), full(settings, character);
+    full.set_full_redraw(true);
+    Image a, b;
+    std::size_t differing = 0;
+    for (std::size_t f = 0; f < plan.frame_count(); f += 3) {
+      partial.render(scene, plan, f, a);
+      full.render(scene, plan, f, b);
+      differing += a.rgba != b.rgba;
+    }
+    EXPECT_EQ(differing, 0U) << "msaa " << msaa;
+    RenderScene moved = scene;
+    moved.camera.eye_m[0] += 1.5F;  // a new camera: the background must be redrawn
+    partial.render(moved, plan, 10, a);
+    full.render(moved, plan, 10, b);
+    EXPECT_EQ(a.rgba, b.rgba) << "msaa " << msaa;
+    partial.render(scene, plan, 10, a);
+    EXPECT_NE(a.rgba, b.rgba) << "the camera change must show";
+  }
+}
+
 TEST_F(RenderTest, FramesDoNotDependOnLlvmpipeThreadCount) {
   std::set<std::string> hashes;
   for (const char* threads : {"0", "1", "3"}) {

@@ -61,6 +61,10 @@ class Renderer {
 
   /// Draws `frame` of `plan` in `scene` into `out` (resized as needed).
   void render(const RenderScene& scene, const AnimationPlan& plan, std::size_t frame, Image& out);
+  /// By default the static scene (ground, walls) is drawn once and each frame redraws only the
+  /// screen rectangle the agents cover; `true` draws every frame whole (same pixels; for tests
+  /// and benchmarks).
+  void set_full_redraw(bool on);
   /// GL_VERSION and GL_RENDERER of the context, for logs.
   std::string gl_description() const;
 
