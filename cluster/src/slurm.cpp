@@ -142,8 +142,14 @@ std::string submit(const fs::path& sbatch, std::vector<std::string> args) {
 
 void submit_both(SlurmJobs& jobs, const fs::path& sbatch) {
   jobs.array_job_id = submit(sbatch, {jobs.array_script.string()});
-  jobs.merge_job_id =
-      submit(sbatch, {"--dependency=afterok:" + *jobs.array_job_id, jobs.merge_script.string()});
+  try {
+    jobs.merge_job_id =
+        submit(sbatch, {"--dependency=afterok:" + *jobs.array_job_id, jobs.merge_script.string()});
+  } catch (const RuntimeError& e) {
+    // The array runs anyway; say so, so that nobody submits it twice.
+    throw RuntimeError(std::string(e.what()) + " (array job " + *jobs.array_job_id +
+                       " was submitted; submit the merge by hand once it is fixed)");
+  }
 }
 
 std::string script_preamble(const std::string& what) {

@@ -201,6 +201,27 @@ TEST(SlurmScripts, FailingSbatchIsReportedWithItsMessage) {
   EXPECT_EQ(after, before);
 }
 
+TEST(SlurmScripts, FailedMergeSubmissionSaysTheArrayIsQueued) {
+  const fs::path root = testing::temp_dir();
+  const fs::path set = designed_set(root / "set");
+  const fs::path bin = root / "sbatch-bin";
+  // Accepts the array (job 41), refuses the merge.
+  write_executable(bin / "sbatch",
+                   "#!/bin/bash\nif [[ \"$*\" == *afterok* ]]; then echo "
+                   "'sbatch: error: Job dependency problem' >&2; exit 1; fi\n"
+                   "echo 41\n");
+  ScopedEnv path("PATH", bin.string() + ":/usr/bin:/bin");
+  cluster::SlurmOptions o;
+  o.pdm = fake_pdm(root);
+  o.submit = true;
+  const std::string msg = error_of([&] { cluster::slurm_stimuli(set, o); });
+  EXPECT_NE(msg.find("sbatch --dependency=afterok:41 "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sbatch: error: Job dependency problem (array job 41 was submitted; submit "
+                     "the merge by hand"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(SlurmScripts, AbsentSbatchOrBadOptionsChangeNothing) {
   const fs::path root = testing::temp_dir();
   const fs::path set = designed_set(root / "set");

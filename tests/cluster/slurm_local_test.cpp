@@ -16,6 +16,7 @@
 #include <regex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "pdm/cluster/slurm.h"
 #include "pdm/common/files.h"
@@ -303,6 +304,44 @@ TEST(SlurmLocal, TaskKilledMidwayIsResubmittedAloneAndTheResultIsTheSame) {
       << logs(set);
   expect_identical_to_local(set, local);
   EXPECT_EQ(read_file(set / "manifest.json"), local_manifest);
+}
+
+TEST(SlurmLocal, IdentifyBatchEqualsLocalRunsAndIsIndexed) {
+  PDM_REQUIRE_LOCAL_SLURM();
+  const fs::path root = testing::temp_dir();
+  const std::string scenario = (testing::source_dir() / "scenarios" / "pass_through.toml").string();
+  std::vector<fs::path> inputs;
+  std::string files;
+  for (const char* seed : {"1", "2", "3"}) {
+    inputs.push_back(root / "in" / (std::string("pt_seed") + seed + ".csv"));
+    fs::create_directories(inputs.back().parent_path());
+    const auto r = sh(pdm_bin() + " simulate " + scenario + " --set duration=2 --seed " + seed +
+                      " -o " + inputs.back().string());
+    ASSERT_EQ(r.rc, 0) << r.out;
+    const auto l = sh(pdm_bin() + " identify " + inputs.back().string() + " -q -o " +
+                      (root / "local" / inputs.back().stem()).string());
+    ASSERT_EQ(l.rc, 0) << l.out;
+    files += " " + inputs.back().string();
+  }
+  const fs::path out = root / "out";
+  const auto jobs = submit(pdm_bin() + " cluster slurm identify" + files + " -o " + out.string() +
+                           " --tasks 2 --submit");
+  ASSERT_FALSE(jobs.merge_id.empty());
+  EXPECT_EQ(wait_for(jobs.array_id), std::vector<std::string>(2, "COMPLETED")) << logs(out);
+  EXPECT_EQ(wait_for(jobs.merge_id), std::vector<std::string>{"COMPLETED"}) << logs(out);
+  for (const auto& in : inputs)
+    for (const char* f : {"pedestrians.csv", "frames.csv", "tracks.png"}) {
+      const fs::path got = out / in.stem() / f;
+      ASSERT_TRUE(fs::is_regular_file(got)) << got << "\n" << logs(out);
+      EXPECT_EQ(sha256_file(got), sha256_file(root / "local" / in.stem() / f)) << got;
+    }
+  const std::string index = read_file(out / "index.csv");
+  EXPECT_EQ(std::count(index.begin(), index.end(), '\n'), 4) << index;
+  for (const auto& in : inputs)
+    EXPECT_NE(index.find("\n" + in.stem().string() + "," + fs::canonical(in).string() + "," +
+                         sha256_file(in) + ","),
+              std::string::npos)
+        << index;
 }
 
 TEST(SlurmLocal, MalformedClusterConfigurationIsReportedAndNothingBuiltIsTouched) {
