@@ -110,7 +110,10 @@ class Panel {
 
   void frame(const std::string& x_label, const std::string& y_label, bool x_ticks = true) {
     cairo_set_line_width(cr_, 1);
-    const double step = nice_step(std::max(b_.x1 - b_.x0, b_.y1 - b_.y0), 10);
+    // One step for both axes (equal scale); at least three ticks on the shorter one.
+    const double span_min = std::min(b_.x1 - b_.x0, b_.y1 - b_.y0);
+    const double step =
+        std::max(nice_step(span_min, 3), nice_step(b_.x1 - b_.x0 + b_.y1 - b_.y0, 16));
     const auto label = [&](double v) {
       return format_fixed(std::abs(v) < 1e-9 ? 0.0 : v, step < 1 ? 1 : 0);
     };
