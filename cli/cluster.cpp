@@ -21,7 +21,8 @@ struct SlurmArgs {
   std::string args;
 };
 
-void add_slurm_options(CLI::App& cmd, SlurmArgs& a, const std::string& task_verb) {
+void add_slurm_options(CLI::App& cmd, SlurmArgs& a, const std::string& task_verb,
+                       const std::string& example) {
   cmd.add_option("--tasks", a.options.tasks, "array tasks (shards / groups of files)")
       ->capture_default_str();
   cmd.add_option("--partition", a.options.partition, "Slurm partition(s); default: the cluster's");
@@ -34,7 +35,7 @@ void add_slurm_options(CLI::App& cmd, SlurmArgs& a, const std::string& task_verb
                  "pdm binary the tasks run (must exist on the compute nodes); default: this one");
   cmd.add_option("--args", a.args,
                  "extra arguments for every `pdm " + task_verb +
-                     "`, split at spaces; write --args=\"--size 480x270 --set duration=5\"");
+                     "`, split at spaces; write --args=\"" + example + "\"");
   cmd.add_flag("--submit", a.options.submit, "submit with sbatch and print the job ids");
 }
 
@@ -84,7 +85,7 @@ void register_cluster(CLI::App& app) {
   stimuli->add_option("set", s->set, "set folder holding manifest.json")->required();
   stimuli->add_option("--scenario-dir", s->scenario_dir,
                       "scenario files for build and analyse (default: the embedded ones)");
-  add_slurm_options(*stimuli, s->slurm, "stimuli build");
+  add_slurm_options(*stimuli, s->slurm, "stimuli build", "--size 480x270 --set duration=5");
   stimuli->callback([s] {
     std::optional<std::filesystem::path> scen;
     if (!s->scenario_dir.empty()) scen = s->scenario_dir;
@@ -104,7 +105,7 @@ void register_cluster(CLI::App& app) {
   identify->add_option("FILES", i->files, "trajectory files")->required();
   identify->add_option("-o,--out", i->out, "output folder")->required();
   i->slurm.options.tasks = 0;
-  add_slurm_options(*identify, i->slurm, "identify");
+  add_slurm_options(*identify, i->slurm, "identify", "--format xy4 --dt 0.4");
   identify->get_option("--tasks")->description("array tasks (default: one per file)");
   identify->callback([i] {
     cluster::SlurmOptions o = resolved(i->slurm);
