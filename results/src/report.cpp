@@ -128,7 +128,8 @@ struct Renderer {
             "\"></video><figcaption>" + html_escape(v.caption) + "</figcaption></figure>\n";
   }
   void operator()(const Image& i) {
-    md += "![" + i.caption + "](" + i.src + ")\n\n*" + i.caption + "*\n\n";
+    md += "![" + std::filesystem::path(i.src).stem().string() + "](" + i.src + ")\n\n*" +
+          i.caption + "*\n\n";
     html += "<figure><img alt=\"" + html_escape(i.src) + "\" src=\"" + html_escape(i.src) +
             "\"><figcaption>" + html_escape(i.caption) + "</figcaption></figure>\n";
   }

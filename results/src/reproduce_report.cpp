@@ -204,8 +204,8 @@ void coefficients_section(Document& doc, const Inputs& in) {
       " bootstrap replicates (percentile intervals). Uncentred R² = " +
       fx(in.fit["r2_uncentred"].get<double>()) +
       ", centred R² = " + fx(in.fit["r2_centred"].get<double>()) +
-      ". The paper's signs to check: Planning Horizon negative, Radius, Max Neighbors negative "
-      "and Pref Speed positive (Neighbor Dist, 0.01, is near zero in the paper). The full fit "
+      ". The paper's signs: Planning Horizon and Max Neighbors negative, Radius and Pref Speed "
+      "positive (Neighbor Dist, 0.01, is near zero in the paper). The full fit "
       "report (residuals, leverage, variance split) is in ../fit/.");
   doc.figure(coefficient_chart(in.fit["coefficients"]));
 }
