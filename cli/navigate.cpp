@@ -57,6 +57,10 @@ void register_navigate(CLI::App& app) {
   cmd->add_option("--update-every", opt->update_every, "re-estimation and re-planning period")
       ->default_val("2s");
   cmd->add_option("--noise", opt->settings.noise_m, "tracking noise sigma, m")->default_val(0.05);
+  cmd->add_option("--observe-every", opt->settings.observe_every_s,
+                  "tracking interval of the observed tracks, s")
+      ->default_val(0.2)
+      ->check(CLI::Range(0.01, 10.0));
   cmd->add_option("--window", opt->settings.window_s,
                   "observation window given to the estimator, s")
       ->default_val(12.0);
