@@ -123,6 +123,16 @@ TEST(Reproduce, InterruptedRunResumesToTheSameResult) {
   ASSERT_EQ(rc_fixed, 0) << out_fixed;
   EXPECT_NE(out_fixed.find("  import      reused"), std::string::npos) << out_fixed;
   EXPECT_EQ(compare_trees(whole / "report", parted / "report", {"timing.md", "timing.html"}), "");
+
+  // An output changed after its stage finished no longer matches the marker: that stage runs
+  // again (and restores it); the others are reused.
+  write_file_atomic(parted / "plan.csv", "edited\n");
+  const auto [rc_edit, out_edit] = run_reproduce_quick(parted);
+  ASSERT_EQ(rc_edit, 0) << out_edit;
+  EXPECT_NE(out_edit.find("  plan        done"), std::string::npos) << out_edit;
+  EXPECT_NE(out_edit.find("  build       reused"), std::string::npos) << out_edit;
+  EXPECT_EQ(read_file(parted / "plan.csv"), read_file(whole / "plan.csv"));
+  EXPECT_EQ(compare_trees(whole / "report", parted / "report", {"timing.md", "timing.html"}), "");
 }
 
 }  // namespace
