@@ -19,6 +19,9 @@
 namespace pdm::identify {
 namespace {
 
+// The annotation interval the estimator's noise levels and likelihood were tuned for (ETH/BIWI).
+constexpr double kAnnotationStepS = 0.4;
+
 std::string f6(double v) {
   return format_double(std::round(v * 1e6) / 1e6);
 }
@@ -158,7 +161,10 @@ std::string tracks_png(const IdentifyResult& result, const TrackSet& tracks) {
 IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
   ensure_writable_directory(options.out_dir);
   const std::string text = read_file(options.input);
-  const TrackSet tracks = parse_tracks(text, options.input.string(), options.import);
+  const TrackSet parsed = parse_tracks(text, options.input.string(), options.import);
+  // The filter is tuned for 0.4 s annotations; denser input is thinned to that rate.
+  const TrackSet tracks = subsample_tracks(parsed, kAnnotationStepS);
+  const bool thinned = tracks.frames.size() < parsed.frames.size();
   const regression::Model model = regression::load_model(options.model);
   IdentifyRunReport report;
   report.tracks = tracks.tracks.size();
@@ -199,6 +205,11 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
                                : options.import.format)
       << " input, dt " << format_fixed(tracks.nominal_dt_s, 3) << " s), model " << model.name
       << ", seed " << s.seed << "\n";
+  if (thinned)
+    out << "  input thinned from " << parsed.frames.size() << " frames (dt "
+        << format_fixed(parsed.nominal_dt_s, 3) << " s) to one frame per "
+        << format_fixed(kAnnotationStepS, 1)
+        << " s: the filter is tuned for that annotation rate (docs/identify.md)\n";
   out << "   id frames  pref_speed        horizon           radius         d [5%, 95%]\n";
   std::size_t shown = 0;
   for (const auto& e : report.result.pedestrians) {

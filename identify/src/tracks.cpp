@@ -306,6 +306,39 @@ TrackSet build_tracks(std::vector<RawRow> rows, std::string_view source, TrackFo
 
 }  // namespace
 
+TrackSet subsample_tracks(const TrackSet& tracks, double min_step_s) {
+  // A small tolerance so that 12 frames of 1/30 s written as floats count as 0.4 s.
+  const double threshold = min_step_s * (1.0 - 1e-3);
+  std::vector<std::int64_t> new_index(tracks.frames.size(), -1);
+  TrackSet out;
+  out.source = tracks.source;
+  out.dropped_duplicates = tracks.dropped_duplicates;
+  for (std::size_t k = 0; k < tracks.frames.size(); ++k) {
+    if (!out.times_s.empty() && tracks.times_s[k] - out.times_s.back() < threshold) continue;
+    new_index[k] = static_cast<std::int64_t>(out.frames.size());
+    out.frames.push_back(tracks.frames[k]);
+    out.times_s.push_back(tracks.times_s[k]);
+  }
+  for (const Track& track : tracks.tracks) {
+    Track kept{track.id, {}};
+    for (const TrackPoint& p : track.points)
+      if (new_index[p.frame_index] >= 0)
+        kept.points.push_back({static_cast<std::size_t>(new_index[p.frame_index]), p.x_m, p.y_m});
+    if (!kept.points.empty()) out.tracks.push_back(std::move(kept));
+  }
+  std::vector<double> increments;
+  for (std::size_t k = 1; k < out.times_s.size(); ++k)
+    increments.push_back(out.times_s[k] - out.times_s[k - 1]);
+  if (increments.empty()) {
+    out.nominal_dt_s = tracks.nominal_dt_s;
+  } else {
+    std::nth_element(increments.begin(), increments.begin() + increments.size() / 2,
+                     increments.end());
+    out.nominal_dt_s = increments[increments.size() / 2];
+  }
+  return out;
+}
+
 std::size_t TrackSet::point_count() const {
   std::size_t n = 0;
   for (const auto& t : tracks)

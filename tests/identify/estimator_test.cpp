@@ -37,6 +37,47 @@ TEST(Estimator, LoneWalkerGivesSpeedAndFlagsInteractionParametersUnidentifiable)
   EXPECT_GT(e.dominance_high - e.dominance_low, 0.3);
 }
 
+// Regression: 30 fps input (the simulator's rate) gave preferred speeds near the support's lower
+// edge; the filter is tuned for 0.4 s annotations and dense input is thinned to that rate.
+TEST(Estimator, DenseInputThinnedToAnnotationRateGivesTheSameSpeedAs2point5Fps) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    SyntheticCrowdSettings sparse;
+    sparse.agents = 1;
+    sparse.duration_s = 20;
+    sparse.seed = seed;
+    SyntheticCrowdSettings dense = sparse;
+    dense.sim_dt_s = 1.0 / 30.0;
+    dense.record_every = 1;
+    const auto a = simulate_synthetic_crowd(sparse);
+    const auto b = simulate_synthetic_crowd(dense);
+    ASSERT_NEAR(b.tracks.nominal_dt_s, 1.0 / 30.0, 1e-6);
+    const TrackSet thinned = subsample_tracks(b.tracks, 0.4);
+    ASSERT_EQ(thinned.tracks.size(), 1u);
+    ASSERT_NEAR(thinned.nominal_dt_s, 0.4, 1e-3);
+    EXPECT_NEAR(static_cast<double>(thinned.frames.size()),
+                static_cast<double>(b.tracks.frames.size()) / 12.0, 1.0);
+    for (std::size_t k = 1; k < thinned.times_s.size(); ++k)
+      EXPECT_GE(thinned.times_s[k] - thinned.times_s[k - 1], 0.399);
+    EstimatorSettings settings;
+    settings.measurement_noise_m = 0.05;
+    const auto model = regression::paper_model();
+    const double truth = a.truth[0][4];
+    ASSERT_DOUBLE_EQ(truth, b.truth[0][4]);
+    const auto ra = identify_tracks(a.tracks, model, settings);
+    const auto rb = identify_tracks(thinned, model, settings);
+    EXPECT_NEAR(ra.pedestrians[0].parameters[4].mean, truth, 0.1) << "2.5 fps, seed " << seed;
+    EXPECT_NEAR(rb.pedestrians[0].parameters[4].mean, truth, 0.1) << "30 fps, seed " << seed;
+  }
+  // Input already at 0.4 s (ETH) is left as it is.
+  SyntheticCrowdSettings s;
+  s.agents = 2;
+  s.duration_s = 10;
+  const auto c = simulate_synthetic_crowd(s);
+  const TrackSet same = subsample_tracks(c.tracks, 0.4);
+  EXPECT_EQ(same.frames, c.tracks.frames);
+  EXPECT_EQ(same.point_count(), c.tracks.point_count());
+}
+
 TEST(Estimator, DeterministicAndIndependentOfThreadCount) {
   SyntheticCrowdSettings s;
   s.agents = 48;  // >= 32 pedestrians per frame: the parallel path runs

@@ -68,6 +68,12 @@ TrackFormat detect_track_format(std::string_view text, std::string_view source);
 
 /// Parses trajectories from text; `source` names the file in messages.
 TrackSet parse_tracks(std::string_view text, std::string_view source, const ImportOptions& options);
+
+/// Keeps only frames at least min_step_s after the previously kept one (the first frame is
+/// kept); tracks left without points are dropped. The estimator's process noise, particle
+/// likelihood and evidence window are tuned for annotations 0.4 s apart (ETH/BIWI); denser input
+/// (e.g. the simulator's 30 fps) is thinned to that rate before estimation.
+TrackSet subsample_tracks(const TrackSet& tracks, double min_step_s);
 /// Reads and parses a trajectory file.
 TrackSet read_tracks(const std::filesystem::path& path, const ImportOptions& options);
 
