@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pdm/common/error.h"
+#include "pdm/common/files.h"
 #include "pdm/identify/run.h"
 #include "pdm/identify/synthetic.h"
 #include "testing.h"
@@ -76,6 +77,26 @@ TEST(Estimator, DenseInputThinnedToAnnotationRateGivesTheSameSpeedAs2point5Fps) 
   const TrackSet same = subsample_tracks(c.tracks, 0.4);
   EXPECT_EQ(same.frames, c.tracks.frames);
   EXPECT_EQ(same.point_count(), c.tracks.point_count());
+}
+
+TEST(Estimator, RunIdentifyThinsA30FpsCsvAndSaysSo) {
+  // A walker at 1.3 m/s, 10 s at 30 fps (301 frames) in the simulator's CSV layout.
+  std::string csv = "frame,time,agent,x,y,vx,vy\n";
+  for (int k = 0; k <= 300; ++k)
+    csv += std::to_string(k) + "," + std::to_string(k / 30.0) + ",0," +
+           std::to_string(1.3 * k / 30.0) + ",0,1.3,0\n";
+  const auto dir = pdm::testing::temp_dir();
+  write_file_atomic(dir / "walk.csv", csv);
+  IdentifyRunOptions options;
+  options.input = dir / "walk.csv";
+  options.out_dir = dir / "out";
+  options.progress = false;
+  const auto report = run_identify(options);
+  EXPECT_EQ(report.frames, 26u);  // t = 0, 0.4, ..., 10 s
+  EXPECT_NE(report.summary.find("input thinned from 301 frames"), std::string::npos)
+      << report.summary;
+  ASSERT_EQ(report.result.pedestrians.size(), 1u);
+  EXPECT_NEAR(report.result.pedestrians[0].parameters[4].mean, 1.3, 0.1);
 }
 
 TEST(Estimator, DeterministicAndIndependentOfThreadCount) {
