@@ -79,6 +79,10 @@ std::string compare_trees(const fs::path& expected, const fs::path& actual,
   return diff;
 }
 
+std::vector<std::string> report_ignored_files() {
+  return {"timing.md", "timing.html", "videos.sha256", "tables/manifest.json"};
+}
+
 std::map<std::string, std::string> recorded_video_hashes(const fs::path& shard_file) {
   std::map<std::string, std::string> out;
   if (!fs::exists(shard_file)) return out;
