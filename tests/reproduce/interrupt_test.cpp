@@ -105,7 +105,7 @@ TEST(Reproduce, InterruptedRunResumesToTheSameResult) {
         << out_resumed;
   EXPECT_EQ(compare_trees(whole / "report", parted / "report", report_ignored_files()), "");
   // The stage markers hash every stage's inputs and outputs, the MP4s among them. import.json is
-  // left out: study.db records the imported file's absolute path, which differs between run folders.
+  // left out: study.db records the imported file's absolute path, which differs between runs.
   EXPECT_EQ(compare_trees(whole / "stages", parted / "stages", {"import.json"}), "");
   EXPECT_EQ(compare_trees(whole / "labels", parted / "labels", {}), "");
 
