@@ -281,9 +281,12 @@ void exit_section(Document& doc, const Inputs& in, const fs::path& report) {
     doc.paragraph(
         "Paper: the most dominant agent took 54 % less time to exit than the most "
         "submissive. This run: the most dominant variant (" +
-        a["most_dominant"].get<std::string>() + ") took " + fx(100 * (1 - ratio), 0) +
-        " % less time than the most submissive (" + a["most_submissive"].get<std::string>() +
-        "), ratio " + fx(ratio, 2) + ".");
+        a["most_dominant"].get<std::string>() + ") took " + fx(100 * std::abs(1 - ratio), 0) +
+        (ratio <= 1 ? " % less" : " % more") + " time than the most submissive (" +
+        a["most_submissive"].get<std::string>() + "), ratio " + fx(ratio, 2) +
+        (ratio <= 1 ? "."
+                    : ": in this run's single crowd the dominant variant was slower, the "
+                      "opposite of the paper (docs/scenarios.md: exit times over crowd seeds)."));
   }
   doc.table(t);
   const fs::path src = in.run / "set" / "analysis" / "exit_times.png";
