@@ -22,6 +22,7 @@
 #include "pdm/regression/model.h"
 #include "pdm/regression/panel.h"
 #include "pdm/results/fit_report.h"
+#include "pdm/results/navigation_figure.h"
 #include "pdm/results/stimulus_analysis.h"
 #include "pdm/results/stimulus_build.h"
 #include "pdm/scenarios/study.h"
@@ -487,8 +488,7 @@ StageResult stage_navigation(Context& c) {
     const std::string dir = "navigation/" + name;
     write_file_atomic(c.at(dir + "/runs.csv"), navigation::crowd_runs_csv(r));
     write_file_atomic(c.at(dir + "/complementarity.csv"), navigation::crowd_complementarity_csv(r));
-    write_file_atomic(c.at(dir + "/figure.svg"),
-                      navigation::crowd_figure_svg(r.runs_detail.front(), r.scenario));
+    write_crowd_figure(r, c.at(dir + "/figure"));
     Json first = Json::array();
     for (const auto& smp : r.runs_detail.front().samples)
       if (smp.robot == 0)

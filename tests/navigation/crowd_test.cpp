@@ -71,17 +71,14 @@ TEST(Crowd, DeterministicForSeedAndThreadCount) {
   EXPECT_NE(crowd_complementarity_csv(a), crowd_complementarity_csv(c));
 }
 
-TEST(Crowd, TwoRobotsAndFigure) {
+TEST(Crowd, TwoRobots) {
   CrowdSettings s;
   s.seeds = 2;
   s.robots = 2;
   const auto summary = run_crowd(demo("robot_crossing"), s, constant(0.3));
   ASSERT_EQ(summary.runs_detail.front().robots.size(), 2U);
   EXPECT_EQ(summary.collision_rate, 0.0);
-  const std::string svg = crowd_figure_svg(summary.runs_detail.front(), "robot_crossing");
-  EXPECT_EQ(svg.rfind("<svg", 0), 0U);
-  EXPECT_NE(svg.find("robot"), std::string::npos);
-  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_FALSE(summary.runs_detail.front().frames.empty());  // the figure's input
 }
 
 TEST(Crowd, BadInputsGiveClearMessages) {

@@ -149,8 +149,5 @@ CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSe
 /// Per robot-run CSV (one row per seed and robot) and complementarity-over-time CSV.
 std::string crowd_runs_csv(const CrowdSummary& summary);
 std::string crowd_complementarity_csv(const CrowdSummary& summary);
-/// Deprecated: hand-written SVG, kept until results/src/reproduce.cpp moves to
-/// results::write_crowd_figure (pdm/results/navigation_figure.h, cairo PNG + SVG).
-std::string crowd_figure_svg(const CrowdRun& run, const std::string& title);
 
 }  // namespace pdm::navigation
