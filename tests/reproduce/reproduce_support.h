@@ -20,7 +20,9 @@ std::pair<int, std::string> run_reproduce_quick(const std::filesystem::path& run
 std::string compare_trees(const std::filesystem::path& expected,
                           const std::filesystem::path& actual,
                           const std::vector<std::string>& ignore);
-/// Report files left out of byte-for-byte comparisons: timing.* (wall-clock times).
+/// Report files compared byte for byte: all but timing.* (wall-clock) and, until the stimulus
+/// MP4 bytes are reproducible (docs/stimuli.md, known problem: an MP4 sometimes differs between
+/// builds while its frames' inputs are identical), the two files listing MP4 hashes.
 std::vector<std::string> report_ignored_files();
 /// id -> video_sha256 recorded in a stimulus build's shard file (empty when it does not exist).
 std::map<std::string, std::string> recorded_video_hashes(const std::filesystem::path& shard_file);
