@@ -4,7 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
 
 pdm_add_library(results
-  SOURCES src/plot.cpp src/report.cpp src/fit_report.cpp
+  SOURCES src/cairo_bytes.cpp src/plot.cpp src/report.cpp src/fit_report.cpp
   PUBLIC_DEPS pdm::common pdm::regression
   PRIVATE_DEPS PkgConfig::CAIRO)
 

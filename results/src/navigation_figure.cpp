@@ -8,11 +8,10 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <map>
 #include <numbers>
-#include <regex>
 #include <vector>
 
+#include "cairo_bytes.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
@@ -196,34 +195,6 @@ void draw_caption(cairo_t* cr, const std::vector<std::string>& lines, double x, 
     text(cr, lines[i], x, y + 16.0 * static_cast<double>(i), 12, 0.0, 0.0);
 }
 
-cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
-/// cairo numbers SVG surfaces and glyphs with process-wide counters; renumber them in order of
-/// first appearance so that the same figure gives the same bytes in any process state (the
-/// same rule as plot.cpp's, which keeps its helper private).
-std::string renumber_svg_ids(const std::string& svg) {
-  static const std::regex id(R"((surface|glyph|clip|image|pattern|mask|source)(\d+)(-\d+)?)");
-  std::map<std::string, std::string> renamed;
-  std::map<std::string, int> next;
-  std::string out;
-  std::size_t last = 0;
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), id); it != std::sregex_iterator();
-       ++it) {
-    const auto& m = *it;
-    out.append(svg, last, static_cast<std::size_t>(m.position()) - last);
-    const std::string kind = m[1].str(), key = kind + m[2].str();
-    auto [pos, fresh] = renamed.emplace(key, "");
-    if (fresh) pos->second = kind + std::to_string(next[kind]++);
-    out += pos->second + m[3].str();
-    last = static_cast<std::size_t>(m.position() + m.length());
-  }
-  out.append(svg, last, std::string::npos);
-  return out;
-}
-
 /// Runs `paint(cr)` on a surface of the given format and returns the bytes.
 std::string render(ImageFormat format, int width_px, int height_px,
                    const std::function<void(cairo_t*)>& paint) {
@@ -231,7 +202,8 @@ std::string render(ImageFormat format, int width_px, int height_px,
   cairo_surface_t* surface =
       format == ImageFormat::png
           ? cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width_px, height_px)
-          : cairo_svg_surface_create_for_stream(append, &bytes, width_px, height_px);
+          : cairo_svg_surface_create_for_stream(detail::append_to_string, &bytes, width_px,
+                                                height_px);
   cairo_t* cr = cairo_create(surface);
   set(cr, {1, 1, 1});
   cairo_paint(cr);
@@ -240,7 +212,7 @@ std::string render(ImageFormat format, int width_px, int height_px,
   cairo_destroy(cr);
   cairo_status_t status = CAIRO_STATUS_SUCCESS;
   if (format == ImageFormat::png) {
-    status = cairo_surface_write_to_png_stream(surface, append, &bytes);
+    status = cairo_surface_write_to_png_stream(surface, detail::append_to_string, &bytes);
   } else {
     cairo_surface_finish(surface);
     status = cairo_surface_status(surface);
@@ -248,7 +220,7 @@ std::string render(ImageFormat format, int width_px, int height_px,
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS)
     throw RuntimeError(std::string("cairo: ") + cairo_status_to_string(status));
-  return format == ImageFormat::svg ? renumber_svg_ids(bytes) : bytes;
+  return format == ImageFormat::svg ? detail::normalise_svg_ids(bytes) : bytes;
 }
 
 // ---------------------------------------------------------------------------------- crowd figure

@@ -5,9 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <regex>
 
+#include "cairo_bytes.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
@@ -269,33 +268,6 @@ void validate(const Chart& c) {
   }
 }
 
-cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
-/// cairo numbers SVG surfaces, glyphs and clips with process-wide counters; renumber them in
-/// order of first appearance so the same chart gives the same bytes in any process state.
-std::string normalise_svg_ids(const std::string& svg) {
-  static const std::regex id(R"((surface|glyph|clip|image|pattern|mask|source)(\d+)(-\d+)?)");
-  std::map<std::string, std::string> renamed;
-  std::map<std::string, int> next;
-  std::string out;
-  auto begin = std::sregex_iterator(svg.begin(), svg.end(), id);
-  size_t last = 0;
-  for (auto it = begin; it != std::sregex_iterator(); ++it) {
-    const auto& m = *it;
-    out.append(svg, last, static_cast<size_t>(m.position()) - last);
-    const std::string kind = m[1].str(), key = kind + m[2].str();
-    auto [pos, fresh] = renamed.emplace(key, "");
-    if (fresh) pos->second = kind + std::to_string(next[kind]++);
-    out += pos->second + m[3].str();
-    last = static_cast<size_t>(m.position() + m.length());
-  }
-  out.append(svg, last, std::string::npos);
-  return out;
-}
-
 }  // namespace
 
 std::string render_png(const Chart& chart) {
@@ -306,7 +278,7 @@ std::string render_png(const Chart& chart) {
   Painter(cr, chart).draw();
   cairo_destroy(cr);
   std::string png;
-  const auto status = cairo_surface_write_to_png_stream(surface, append, &png);
+  const auto status = cairo_surface_write_to_png_stream(surface, detail::append_to_string, &png);
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS)
     throw RuntimeError(std::string("cairo PNG: ") + cairo_status_to_string(status));
@@ -316,8 +288,8 @@ std::string render_png(const Chart& chart) {
 std::string render_svg(const Chart& chart) {
   validate(chart);
   std::string svg;
-  cairo_surface_t* surface =
-      cairo_svg_surface_create_for_stream(append, &svg, chart.width_px, chart.height_px);
+  cairo_surface_t* surface = cairo_svg_surface_create_for_stream(detail::append_to_string, &svg,
+                                                                 chart.width_px, chart.height_px);
   cairo_t* cr = cairo_create(surface);
   Painter(cr, chart).draw();
   cairo_destroy(cr);
@@ -326,7 +298,7 @@ std::string render_svg(const Chart& chart) {
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS)
     throw RuntimeError(std::string("cairo SVG: ") + cairo_status_to_string(status));
-  return normalise_svg_ids(svg);
+  return detail::normalise_svg_ids(svg);
 }
 
 void write_png(const Chart& chart, const std::filesystem::path& path) {
