@@ -22,21 +22,9 @@ namespace pdm {
 namespace {
 namespace fs = std::filesystem;
 
-struct Shell {
-  int rc = -1;
-  std::string out;
-};
-
+using Shell = testing::ShellResult;
 Shell sh(const std::string& cmd) {
-  Shell r;
-  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 512> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe))
-    r.out += buf.data();
-  const int status = ::pclose(pipe);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return testing::run_shell(cmd);
 }
 
 void write_executable(const fs::path& path, const std::string& text) {

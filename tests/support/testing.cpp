@@ -1,8 +1,11 @@
 #include "testing.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <array>
 #include <atomic>
+#include <cstdio>
 
 namespace pdm::testing {
 namespace fs = std::filesystem;
@@ -18,13 +21,29 @@ fs::path temp_dir() {
   return dir;
 }
 
-fs::path source_dir() { return PDM_SOURCE_DIR; }
-fs::path binary_dir() { return PDM_BINARY_DIR; }
+fs::path source_dir() {
+  return PDM_SOURCE_DIR;
+}
+fs::path binary_dir() {
+  return PDM_BINARY_DIR;
+}
 
 std::optional<fs::path> shared_dir() {
   const fs::path dir = PDM_SHARED_DIR;
   if (fs::is_directory(dir / "notes")) return fs::weakly_canonical(dir);
   return std::nullopt;
+}
+
+ShellResult run_shell(const std::string& command) {
+  ShellResult r;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr)
+    r.out += buf.data();
+  const int status = ::pclose(pipe);
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 }  // namespace pdm::testing

@@ -15,6 +15,14 @@ std::optional<std::filesystem::path> shared_dir();
 /// The build tree (for the pdm binary in end-to-end tests).
 std::filesystem::path binary_dir();
 
+/// Exit status (-1 when it did not exit normally) and merged stdout+stderr of a shell command.
+struct ShellResult {
+  int rc = -1;
+  std::string out;
+};
+/// Runs `command` with /bin/sh, stderr redirected into the captured output.
+ShellResult run_shell(const std::string& command);
+
 }  // namespace pdm::testing
 
 /// Skips the current test with a clear message when ../shared is absent.
