@@ -87,11 +87,14 @@ struct Filter {
   std::array<int, kP> informative{};
   std::uint64_t orca_evaluations = 0;
   double last_x = 0, last_y = 0;
+  double p_arriving = 0;  // posterior probability of the arriving/standing mode
+  int arriving_steps = 0;
   // Per-step scratch.
   std::vector<detail::Candidate> candidates;
   std::vector<sim::OrcaNeighbor> neighbours;
   std::vector<float> candidate_dist;
   std::vector<double> particle_x, particle_y;
+  std::vector<double> prev;  // members' position and velocity before the prediction (4 each)
 };
 
 void normalise_weights(Filter& f);
@@ -106,7 +109,7 @@ class Estimator {
         mk_(static_cast<std::size_t>(s.kinematic_members)),
         mp_(static_cast<std::size_t>(s.parameter_particles)) {
     for (std::size_t k = 0; k < kP; ++k)
-      prior_sd_[k] = (s.support.max[k] - s.support.min[k]) / std::sqrt(12.0);
+      prior_sd_[k] = (s.prior.max[k] - s.prior.min[k]) / std::sqrt(12.0);
   }
 
   IdentifyResult run(Progress* progress);
@@ -146,7 +149,8 @@ class Estimator {
                       sim::Vec2 velocity, sim::Vec2 pref, double dt_s, std::size_t within,
                       sim::Vec2* end_velocity, bool* interacted, float* deviation = nullptr);
   void step_track(Filter& f, std::size_t frame);
-  void update_kinematics(Filter& f, const TrackPoint& point);
+  void update_kinematics(Filter& f, const TrackPoint& point, bool arriving);
+  bool arriving_step(Filter& f, const TrackPoint& point, double dt_s, double scale) const;
   void weigh_and_resample(Filter& f, const TrackPoint& point, double dt_s, double pred_var);
   void relax_speed(Filter& f, double dt_s) const;
   std::pair<double, double> dominance_moments(const Filter& f) const;
@@ -178,7 +182,7 @@ void Estimator::start(Filter& f, const TrackPoint& point) {
     for (std::size_t i = 0; i < count; ++i) {
       const double q = (static_cast<double>(order[i]) + 0.05 + 0.9 * f.rng.uniform()) /
                        static_cast<double>(count);
-      store(i, s_.support.min[k] + (s_.support.max[k] - s_.support.min[k]) * q);
+      store(i, s_.prior.min[k] + (s_.prior.max[k] - s_.prior.min[k]) * q);
     }
   };
   for (std::size_t k = 0; k < kTheta; ++k)
@@ -314,6 +318,9 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
   // members move with ORCA among the neighbours when the particles say that neighbours matter
   // now (the first version; measured worse for the preferred speed, docs/identify.md).
   bool unused = false;
+  f.prev.resize(4 * mk_);
+  for (std::size_t i = 0; i < mk_; ++i)
+    std::copy_n(kin(f, i) + kPx, 4, f.prev.data() + 4 * i);
   const std::size_t within_eakf = p_interacting >= 0.5 ? within_bar : 0;
   const float vmax = s_.max_speed_mps;
   for (std::size_t i = 0; i < mk_; ++i) {
@@ -337,6 +344,22 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
   }
   if (observed) {
     const TrackPoint& point = track.points[f.next_point];
+    if (s_.arrival_mode && arriving_step(f, point, dt, scale)) {
+      // A pedestrian slowing to a stop at a goal, or standing there: the walker model does not
+      // apply, so the step says nothing about the preferred speed or direction, nor about the
+      // interaction parameters (the particles predict a walker). Position and velocity are
+      // still tracked.
+      ++f.arriving_steps;
+      const double forget = std::exp(-dt / s_.window_s);
+      for (auto& lw : f.log_w)
+        lw *= forget;
+      normalise_weights(f);
+      update_kinematics(f, point, true);
+      ++f.next_point;
+      relax_speed(f, dt);
+      refresh_parameters(f);
+      return;
+    }
     // Predictive position variance of the EAKF (per axis), for the particle likelihood.
     double var = 0, px = 0, py = 0;
     for (std::size_t i = 0; i < mk_; ++i)
@@ -356,7 +379,7 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
         lw *= forget;
       normalise_weights(f);
     }
-    update_kinematics(f, point);
+    update_kinematics(f, point, false);
     ++f.informative[4];
     ++f.next_point;
   }
@@ -364,7 +387,50 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
   refresh_parameters(f);
 }
 
-void Estimator::update_kinematics(Filter& f, const TrackPoint& point) {
+bool Estimator::arriving_step(Filter& f, const TrackPoint& point, double dt_s, double scale) const {
+  // Two-mode switching model, filtered forward like a two-state HMM: walking at the preferred
+  // velocity, or arriving — the velocity decays as exp(-t / T) toward standing still, which is
+  // what RVO2's goal rule (preferred velocity = the vector to the goal per T = 1 s once closer
+  // than one second's walk) makes an agent do at its goal. Each mode's one-step prediction of the
+  // observed position is Gaussian (the members' spread plus the measurement noise).
+  const double n = static_cast<double>(mk_);
+  const double r = s_.measurement_noise_m * s_.measurement_noise_m;
+  auto log_likelihood = [&](auto&& position, double extra_var) {
+    double mx = 0, my = 0, var = 0;
+    for (std::size_t i = 0; i < mk_; ++i)
+      mx += position(i, 0) / n, my += position(i, 1) / n;
+    for (std::size_t i = 0; i < mk_; ++i)
+      var += std::pow(position(i, 0) - mx, 2) + std::pow(position(i, 1) - my, 2);
+    const double s2 = var / (2 * (n - 1)) + extra_var + r;
+    const double ex = point.x_m - mx, ey = point.y_m - my;
+    return -(ex * ex + ey * ey) / (2 * s2) - std::log(s2);
+  };
+  const double walk =
+      log_likelihood([&](std::size_t i, int c) { return kin(f, i)[c == 0 ? kPx : kPy]; }, 0.0);
+  const double t_s = s_.arrival_time_constant_s;
+  const double decay = std::exp(-dt_s / t_s), travel = t_s * (1 - decay);
+  const double q = s_.position_noise_m * scale;
+  auto arrive_position = [&](std::size_t i, int c) {
+    return f.prev[4 * i + c] + f.prev[4 * i + 2 + c] * travel;
+  };
+  const double arrive = log_likelihood(arrive_position, q * q);
+  const double change = 1.0 - std::exp(-dt_s / s_.mode_change_s);
+  const double prior = f.p_arriving * (1 - change) + (1 - f.p_arriving) * change;
+  const double top = std::max(walk, arrive);
+  const double pa = prior * std::exp(arrive - top), pw = (1 - prior) * std::exp(walk - top);
+  f.p_arriving = pa / (pa + pw);
+  if (f.p_arriving <= 0.5) return false;
+  for (std::size_t i = 0; i < mk_; ++i) {
+    double* x = kin(f, i);
+    x[kPx] = arrive_position(i, 0) + q * f.rng.normal();
+    x[kPy] = arrive_position(i, 1) + q * f.rng.normal();
+    x[kVx] = f.prev[4 * i + 2] * decay;
+    x[kVy] = f.prev[4 * i + 3] * decay;
+  }
+  return true;
+}
+
+void Estimator::update_kinematics(Filter& f, const TrackPoint& point, bool arriving) {
   const double r = s_.measurement_noise_m * s_.measurement_noise_m;
   const double n = static_cast<double>(mk_);
   std::vector<double> dz(mk_);
@@ -387,7 +453,8 @@ void Estimator::update_kinematics(Filter& f, const TrackPoint& point) {
     for (std::size_t i = 0; i < mk_; ++i)
       dz[i] = mean_post - mean[c] + (alpha - 1.0) * (kin(f, i)[c] - mean[c]);
     for (std::size_t s = 0; s < kKin; ++s) {
-      if (s == c) continue;
+      // Arriving: the position carries no information on the preferred velocity.
+      if (s == c || (arriving && (s == kDir || s == kSpeed))) continue;
       double cov = 0;
       for (std::size_t i = 0; i < mk_; ++i)
         cov += (kin(f, i)[s] - mean[s]) * (kin(f, i)[c] - mean[c]);
@@ -718,10 +785,18 @@ IdentifyResult identify_tracks(const TrackSet& tracks, const regression::Model& 
   if (!(settings.window_s > 0)) throw InputError("window: expected a value > 0 s");
   if (!(settings.model_step_s > 0)) throw InputError("model step: expected a value > 0 s");
   if (settings.threads < 1) throw InputError("threads: expected at least 1");
-  for (std::size_t k = 0; k < kP; ++k)
+  if (!(settings.mode_change_s > 0) || !(settings.arrival_time_constant_s > 0))
+    throw InputError("mode change and arrival time constant: expected times > 0 s");
+  for (std::size_t k = 0; k < kP; ++k) {
     if (!(settings.support.min[k] < settings.support.max[k]) || !(settings.support.min[k] > 0))
       throw InputError(std::string(kMotionParameters[k].key) +
                        ": support must satisfy 0 < min < max");
+    if (!(settings.prior.min[k] < settings.prior.max[k]) ||
+        settings.prior.min[k] < settings.support.min[k] ||
+        settings.prior.max[k] > settings.support.max[k])
+      throw InputError(std::string(kMotionParameters[k].key) +
+                       ": prior must satisfy support min <= min < max <= support max");
+  }
   Estimator estimator(tracks, model, settings);
   return estimator.run(progress);
 }

@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <vector>
 
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/identify/run.h"
 #include "pdm/identify/synthetic.h"
+#include "pdm/sim/world.h"
 #include "testing.h"
 
 namespace pdm::identify {
@@ -177,6 +180,67 @@ TEST(Estimator, SharedEthSequenceEndToEnd) {
   EXPECT_NEAR(pref_median, walking_median, 0.2);
   for (const char* name : {"pedestrians.csv", "frames.csv", "tracks.png", "timing.csv"})
     EXPECT_TRUE(std::filesystem::exists(options.out_dir / name)) << name;
+}
+
+// A walker who arrives at a goal and stands there (RVO2's goal rule: it slows down over the last
+// second and stops). Session 2's filter read the standing frames as a slow walker and dragged the
+// preferred speed down; the walking/arriving switching model leaves those steps out of the
+// preferred speed. Observed at 0.4 s with sigma 0.05 m; the last 12 s of the track are standing.
+TEST(Estimator, WalkerWhoStopsAtTheGoalKeepsItsPreferredSpeed) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const double speed_mps = 1.3 + 0.2 * static_cast<double>(seed);
+    sim::World world(sim::WorldSettings{0.1F, 1});
+    sim::AgentSettings a;
+    a.pref_speed_mps = static_cast<float>(speed_mps);
+    a.max_speed_mps = 2.5F;
+    const auto id = world.add_agent({0.0F, 0.0F}, a);
+    world.set_goal(id, {10.0F, 2.0F});
+    TrackSet tracks;
+    tracks.source = "stopping walker";
+    tracks.nominal_dt_s = 0.4;
+    Track track;
+    std::mt19937_64 noise(seed);
+    auto normal = [&] {
+      const double u1 = 1.0 - static_cast<double>(noise() >> 11) * 0x1.0p-53;
+      const double u2 = static_cast<double>(noise() >> 11) * 0x1.0p-53;
+      return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+    };
+    for (int step = 0; step <= 200; ++step) {
+      if (step % 4 == 0) {
+        const sim::Vec2 p = world.position(id);
+        track.points.push_back(
+            {tracks.frames.size(), p.x + 0.05 * normal(), p.y + 0.05 * normal()});
+        tracks.frames.push_back(step / 4);
+        tracks.times_s.push_back(0.1 * step);
+      }
+      world.step();
+    }
+    ASSERT_LT(std::hypot(world.position(id).x - 10.0F, world.position(id).y - 2.0F), 0.05F);
+    tracks.tracks.push_back(track);
+    EstimatorSettings settings;
+    settings.measurement_noise_m = 0.05;
+    settings.seed = seed;
+    const auto model = regression::paper_model();
+    const double with_mode =
+        identify_tracks(tracks, model, settings).pedestrians[0].parameters[4].mean;
+    settings.arrival_mode = false;
+    const double walker_only =
+        identify_tracks(tracks, model, settings).pedestrians[0].parameters[4].mean;
+    std::printf("seed %llu: true %.2f m/s, with the arrival mode %.3f, walker only %.3f\n",
+                static_cast<unsigned long long>(seed), speed_mps, with_mode, walker_only);
+    EXPECT_NEAR(with_mode, speed_mps, 0.1) << "seed " << seed;
+    EXPECT_LT(walker_only, speed_mps - 0.3) << "seed " << seed;
+  }
+}
+
+TEST(Estimator, PriorOutsideTheSupportIsRejected) {
+  TrackSet tracks;
+  EstimatorSettings settings;
+  settings.prior.max[2] = settings.support.max[2] + 1.0;
+  EXPECT_THROW(identify_tracks(tracks, regression::paper_model(), settings), InputError);
+  settings = EstimatorSettings{};
+  settings.arrival_time_constant_s = 0.0;
+  EXPECT_THROW(identify_tracks(tracks, regression::paper_model(), settings), InputError);
 }
 
 }  // namespace

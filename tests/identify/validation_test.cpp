@@ -77,7 +77,7 @@ void print(const std::string& label, const Scores& s) {
 // Dominance error of the prior alone (no data): the prior-mean dominance against each agent's
 // true dominance; the estimator has to beat it to have learnt anything.
 double prior_only_dominance_mae(const SyntheticCrowd& crowd, const regression::Model& model) {
-  const ParameterSupport support;
+  const ParameterPrior support = EstimatorSettings{}.prior;
   double prior_mean_d = 0;
   const int n = 20000;
   std::uint64_t state = 12345;

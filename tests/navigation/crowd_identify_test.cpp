@@ -12,7 +12,11 @@
 namespace pdm::navigation {
 namespace {
 
-void acceptance(const std::string& name) {
+// min_success: the robot_corridor's robot is pushed back out of the corridor by the oncoming
+// pedestrians in some runs and times out (docs/navigation.md). That depends on the d_des it is
+// given: with the pedestrians' TRUE dominance as its estimate, 91 of 100 runs arrive (measured);
+// with the estimator's former bias (d_des 0.06 too high, a more dominant robot) 100 did.
+void acceptance(const std::string& name, double min_success) {
   CrowdSettings s;
   s.seeds = 100;
   s.threads = 2;
@@ -30,17 +34,17 @@ void acceptance(const std::string& name) {
   // ... and d_des from the estimates is close to the one from the true dominance (a loose bound:
   // this measures the estimator's error, reported in docs/navigation.md).
   EXPECT_LT(summary.gap_true_mean, 0.2) << name;
-  EXPECT_GE(summary.success_rate, 0.95) << name;
+  EXPECT_GE(summary.success_rate, min_success) << name;
   std::printf("%s: success %.3f collision %.3f min distance %.3f m gap(est) %.4f gap(true) %.4f\n",
               name.c_str(), summary.success_rate, summary.collision_rate,
               summary.min_distance_min_m, summary.gap_estimated_mean, summary.gap_true_mean);
 }
 
 TEST(CrowdAcceptance, RobotCrossingHundredSeeds) {
-  acceptance("robot_crossing");
+  acceptance("robot_crossing", 0.95);
 }
 TEST(CrowdAcceptance, RobotCorridorHundredSeeds) {
-  acceptance("robot_corridor");
+  acceptance("robot_corridor", 0.9);
 }
 
 TEST(CrowdAcceptance, DeterministicWithTheEstimator) {

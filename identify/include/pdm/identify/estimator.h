@@ -39,6 +39,16 @@ struct ParameterSupport {
   MotionParameters max{32.0, 40.0, 26.0, 2.2, 2.6};
 };
 
+/// The prior of the parameters: uniform over this box (inside the support). Default: the study's
+/// box for the four interaction parameters — the domain on which the PDM model was fitted and the
+/// population its stimuli were drawn from; those parameters are seldom identified, so for many
+/// pedestrians the dominance is the prior's — and the support's range for the preferred speed,
+/// which a few seconds of walking identify (real walkers are often slower than 1.2 m/s).
+struct ParameterPrior {
+  MotionParameters min{3.0, 1.0, 1.0, 0.3, 0.3};
+  MotionParameters max{30.0, 40.0, 24.0, 2.0, 2.6};
+};
+
 struct EstimatorSettings {
   int kinematic_members = 12;         ///< EAKF members per pedestrian
   int parameter_particles = 20;       ///< interaction-parameter particles per pedestrian
@@ -57,6 +67,14 @@ struct EstimatorSettings {
   std::uint64_t seed = 1;         ///< per pedestrian stream = hash(seed, id)
   int threads = 1;                ///< results do not depend on it
   ParameterSupport support;
+  ParameterPrior prior;
+  /// Walking/arriving switching model: a pedestrian who slows to a stop (at a goal) or stands is
+  /// tracked with a velocity decaying as exp(-t / arrival_time_constant_s), and those steps
+  /// inform neither the preferred speed and direction nor the interaction parameters.
+  /// false: always the walker (session-2 behaviour).
+  bool arrival_mode = true;
+  double arrival_time_constant_s = 1.0;  ///< RVO2's goal rule: the goal vector per 1 s
+  double mode_change_s = 10.0;  ///< mean time between walking/arriving changes (switch prior)
   /// false (default): the EAKF members walk at their preferred velocity and the particles alone
   /// carry the ORCA interactions; true: the members also move with ORCA among the neighbours
   /// when the particles say that neighbours change the velocity now (the first version).
