@@ -20,6 +20,7 @@ constexpr std::size_t kPx = 0, kPy = 1, kVx = 2, kVy = 3, kDir = 4, kSpeed = 5, 
 // Particle: neighbour distance, max neighbours, planning horizon, radius.
 constexpr std::size_t kTheta = 4;
 constexpr std::size_t kMaxCandidates = 40;  // the support's largest max_neighbors
+constexpr std::size_t kSpeedHistory = 16;   // walking steps remembered (>= 1.5 s at 0.1 s)
 
 // SplitMix64: a counter-style generator (pdm::mix64 is its output function); draws are built
 // from raw 64-bit integers.
@@ -87,14 +88,19 @@ struct Filter {
   std::array<int, kP> informative{};
   std::uint64_t orca_evaluations = 0;
   double last_x = 0, last_y = 0;
-  double p_arriving = 0;  // posterior probability of the arriving/standing mode
-  int arriving_steps = 0;
+  double p_standing = 0;  // posterior probability of the standing mode
+  int standing_steps = 0;
+  bool standing = false;  // the last observed step was a standing one
+  // The members' preferred speeds after recent walking steps (ring of kSpeedHistory entries),
+  // to undo the deceleration before a stop (see step_track).
+  std::vector<double> speed_history, speed_history_t;
+  std::size_t speed_history_next = 0;
   // Per-step scratch.
   std::vector<detail::Candidate> candidates;
   std::vector<sim::OrcaNeighbor> neighbours;
   std::vector<float> candidate_dist;
   std::vector<double> particle_x, particle_y;
-  std::vector<double> prev;  // members' position and velocity before the prediction (4 each)
+  std::vector<double> prev;  // members' positions before the prediction (2 each)
 };
 
 void normalise_weights(Filter& f);
@@ -149,8 +155,10 @@ class Estimator {
                       sim::Vec2 velocity, sim::Vec2 pref, double dt_s, std::size_t within,
                       sim::Vec2* end_velocity, bool* interacted, float* deviation = nullptr);
   void step_track(Filter& f, std::size_t frame);
-  void update_kinematics(Filter& f, const TrackPoint& point, bool arriving);
-  bool arriving_step(Filter& f, const TrackPoint& point, double dt_s, double scale) const;
+  void update_kinematics(Filter& f, const TrackPoint& point, bool standing);
+  bool standing_step(Filter& f, const TrackPoint& point, double dt_s, double scale) const;
+  void remember_speed(Filter& f, double time_s) const;
+  void restore_speed_before_stop(Filter& f, double time_s) const;
   void weigh_and_resample(Filter& f, const TrackPoint& point, double dt_s, double pred_var);
   void relax_speed(Filter& f, double dt_s) const;
   std::pair<double, double> dominance_moments(const Filter& f) const;
@@ -318,9 +326,9 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
   // members move with ORCA among the neighbours when the particles say that neighbours matter
   // now (the first version; measured worse for the preferred speed, docs/identify.md).
   bool unused = false;
-  f.prev.resize(4 * mk_);
+  f.prev.resize(2 * mk_);
   for (std::size_t i = 0; i < mk_; ++i)
-    std::copy_n(kin(f, i) + kPx, 4, f.prev.data() + 4 * i);
+    std::copy_n(kin(f, i) + kPx, 2, f.prev.data() + 2 * i);
   const std::size_t within_eakf = p_interacting >= 0.5 ? within_bar : 0;
   const float vmax = s_.max_speed_mps;
   for (std::size_t i = 0; i < mk_; ++i) {
@@ -344,12 +352,13 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
   }
   if (observed) {
     const TrackPoint& point = track.points[f.next_point];
-    if (s_.arrival_mode && arriving_step(f, point, dt, scale)) {
-      // A pedestrian slowing to a stop at a goal, or standing there: the walker model does not
-      // apply, so the step says nothing about the preferred speed or direction, nor about the
-      // interaction parameters (the particles predict a walker). Position and velocity are
-      // still tracked.
-      ++f.arriving_steps;
+    if (s_.standing_mode && standing_step(f, point, dt, scale)) {
+      // A pedestrian standing (arrived at a goal, waiting): the walker model does not apply, so
+      // the step says nothing about the preferred speed or direction, nor about the interaction
+      // parameters (the particles predict a walker). The position is still tracked.
+      ++f.standing_steps;
+      if (!f.standing) restore_speed_before_stop(f, tracks_.times_s[frame]);
+      f.standing = true;
       const double forget = std::exp(-dt / s_.window_s);
       for (auto& lw : f.log_w)
         lw *= forget;
@@ -382,17 +391,21 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
     update_kinematics(f, point, false);
     ++f.informative[4];
     ++f.next_point;
+    f.standing = false;
+    remember_speed(f, tracks_.times_s[frame]);
   }
   relax_speed(f, dt);
   refresh_parameters(f);
 }
 
-bool Estimator::arriving_step(Filter& f, const TrackPoint& point, double dt_s, double scale) const {
+bool Estimator::standing_step(Filter& f, const TrackPoint& point, double dt_s, double scale) const {
   // Two-mode switching model, filtered forward like a two-state HMM: walking at the preferred
-  // velocity, or arriving — the velocity decays as exp(-t / T) toward standing still, which is
-  // what RVO2's goal rule (preferred velocity = the vector to the goal per T = 1 s once closer
-  // than one second's walk) makes an agent do at its goal. Each mode's one-step prediction of the
-  // observed position is Gaussian (the members' spread plus the measurement noise).
+  // velocity, or standing still (what a goal-directed agent does once at its goal, and what
+  // waiting people do). Each mode's one-step prediction of the observed position is Gaussian:
+  // walking = the members' predicted positions, standing = their previous positions plus
+  // position noise; the measurement noise is added to both. (A third, decelerating mode with the
+  // velocity decaying over RVO2's 1 s goal rule was tried: no better here, and at sigma 0.15 m
+  // it took ORCA slow-downs for arrivals; docs/identify.md.)
   const double n = static_cast<double>(mk_);
   const double r = s_.measurement_noise_m * s_.measurement_noise_m;
   auto log_likelihood = [&](auto&& position, double extra_var) {
@@ -407,30 +420,60 @@ bool Estimator::arriving_step(Filter& f, const TrackPoint& point, double dt_s, d
   };
   const double walk =
       log_likelihood([&](std::size_t i, int c) { return kin(f, i)[c == 0 ? kPx : kPy]; }, 0.0);
-  const double t_s = s_.arrival_time_constant_s;
-  const double decay = std::exp(-dt_s / t_s), travel = t_s * (1 - decay);
   const double q = s_.position_noise_m * scale;
-  auto arrive_position = [&](std::size_t i, int c) {
-    return f.prev[4 * i + c] + f.prev[4 * i + 2 + c] * travel;
-  };
-  const double arrive = log_likelihood(arrive_position, q * q);
+  const double stand =
+      log_likelihood([&](std::size_t i, int c) { return f.prev[2 * i + c]; }, q * q);
   const double change = 1.0 - std::exp(-dt_s / s_.mode_change_s);
-  const double prior = f.p_arriving * (1 - change) + (1 - f.p_arriving) * change;
-  const double top = std::max(walk, arrive);
-  const double pa = prior * std::exp(arrive - top), pw = (1 - prior) * std::exp(walk - top);
-  f.p_arriving = pa / (pa + pw);
-  if (f.p_arriving <= 0.5) return false;
+  const double prior = f.p_standing * (1 - change) + (1 - f.p_standing) * change;
+  const double top = std::max(walk, stand);
+  const double ps = prior * std::exp(stand - top), pw = (1 - prior) * std::exp(walk - top);
+  f.p_standing = ps / (ps + pw);
+  if (f.p_standing <= 0.5) return false;
   for (std::size_t i = 0; i < mk_; ++i) {
     double* x = kin(f, i);
-    x[kPx] = arrive_position(i, 0) + q * f.rng.normal();
-    x[kPy] = arrive_position(i, 1) + q * f.rng.normal();
-    x[kVx] = f.prev[4 * i + 2] * decay;
-    x[kVy] = f.prev[4 * i + 3] * decay;
+    x[kPx] = f.prev[2 * i] + q * f.rng.normal();
+    x[kPy] = f.prev[2 * i + 1] + q * f.rng.normal();
+    x[kVx] = 0;
+    x[kVy] = 0;
   }
   return true;
 }
 
-void Estimator::update_kinematics(Filter& f, const TrackPoint& point, bool arriving) {
+void Estimator::remember_speed(Filter& f, double time_s) const {
+  if (f.speed_history.empty()) {
+    f.speed_history.assign(kSpeedHistory * mk_, 0.0);
+    f.speed_history_t.assign(kSpeedHistory, -1e300);
+  }
+  const std::size_t slot = f.speed_history_next++ % kSpeedHistory;
+  f.speed_history_t[slot] = time_s;
+  for (std::size_t i = 0; i < mk_; ++i)
+    f.speed_history[slot * mk_ + i] = kin(f, i)[kSpeed];
+}
+
+void Estimator::restore_speed_before_stop(Filter& f, double time_s) const {
+  // A goal-directed agent slows down before it stands (RVO2's goal rule: the goal vector per 1 s
+  // once closer than one second's walk), and the walker model reads that as a lower preferred
+  // speed until the standing mode takes over, about when the speed has halved (0.7 s). The
+  // preferred speed is therefore taken back to the walking steps before the slow-down:
+  // stop_lookback_s before the first standing step (the latest remembered one that old, else the
+  // oldest remembered).
+  if (f.speed_history.empty()) return;
+  std::size_t best = kSpeedHistory, oldest = kSpeedHistory;
+  for (std::size_t k = 0; k < kSpeedHistory; ++k) {
+    const double t = f.speed_history_t[k];
+    if (t < -1e299) continue;
+    if (oldest == kSpeedHistory || t < f.speed_history_t[oldest]) oldest = k;
+    if (t <= time_s - s_.stop_lookback_s + 1e-9 &&
+        (best == kSpeedHistory || t > f.speed_history_t[best]))
+      best = k;
+  }
+  const std::size_t slot = best != kSpeedHistory ? best : oldest;
+  if (slot == kSpeedHistory) return;
+  for (std::size_t i = 0; i < mk_; ++i)
+    kin(f, i)[kSpeed] = f.speed_history[slot * mk_ + i];
+}
+
+void Estimator::update_kinematics(Filter& f, const TrackPoint& point, bool standing) {
   const double r = s_.measurement_noise_m * s_.measurement_noise_m;
   const double n = static_cast<double>(mk_);
   std::vector<double> dz(mk_);
@@ -453,8 +496,8 @@ void Estimator::update_kinematics(Filter& f, const TrackPoint& point, bool arriv
     for (std::size_t i = 0; i < mk_; ++i)
       dz[i] = mean_post - mean[c] + (alpha - 1.0) * (kin(f, i)[c] - mean[c]);
     for (std::size_t s = 0; s < kKin; ++s) {
-      // Arriving: the position carries no information on the preferred velocity.
-      if (s == c || (arriving && (s == kDir || s == kSpeed))) continue;
+      // Standing: the position carries no information on the preferred velocity.
+      if (s == c || (standing && (s == kDir || s == kSpeed))) continue;
       double cov = 0;
       for (std::size_t i = 0; i < mk_; ++i)
         cov += (kin(f, i)[s] - mean[s]) * (kin(f, i)[c] - mean[c]);
@@ -785,8 +828,8 @@ IdentifyResult identify_tracks(const TrackSet& tracks, const regression::Model& 
   if (!(settings.window_s > 0)) throw InputError("window: expected a value > 0 s");
   if (!(settings.model_step_s > 0)) throw InputError("model step: expected a value > 0 s");
   if (settings.threads < 1) throw InputError("threads: expected at least 1");
-  if (!(settings.mode_change_s > 0) || !(settings.arrival_time_constant_s > 0))
-    throw InputError("mode change and arrival time constant: expected times > 0 s");
+  if (!(settings.mode_change_s > 0)) throw InputError("mode change: expected a time > 0 s");
+  if (!(settings.stop_lookback_s >= 0)) throw InputError("stop look-back: expected a time >= 0 s");
   for (std::size_t k = 0; k < kP; ++k) {
     if (!(settings.support.min[k] < settings.support.max[k]) || !(settings.support.min[k] > 0))
       throw InputError(std::string(kMotionParameters[k].key) +

@@ -113,6 +113,14 @@ ValidationRun run_validation(double noise_m, std::uint64_t seed, bool orca_kinem
   // For comparing with the first version's kinematics (docs/identify.md).
   settings.orca_kinematics =
       orca_kinematics || std::getenv("PDM_IDENTIFY_ORCA_KINEMATICS") != nullptr;
+  // For the session-3 comparisons (docs/identify.md, "Dominance bias"): the walker-only motion
+  // model, and the session-2 prior (uniform over the whole support).
+  if (std::getenv("PDM_IDENTIFY_NO_STANDING_MODE")) settings.standing_mode = false;
+
+  if (std::getenv("PDM_IDENTIFY_SUPPORT_PRIOR")) {
+    settings.prior.min = settings.support.min;
+    settings.prior.max = settings.support.max;
+  }
   const auto model = regression::paper_model();
   const IdentifyResult result = identify_tracks(crowd.tracks, model, settings);
   ValidationRun run{score(crowd, result, model, 0.0),

@@ -68,13 +68,14 @@ struct EstimatorSettings {
   int threads = 1;                ///< results do not depend on it
   ParameterSupport support;
   ParameterPrior prior;
-  /// Walking/arriving switching model: a pedestrian who slows to a stop (at a goal) or stands is
-  /// tracked with a velocity decaying as exp(-t / arrival_time_constant_s), and those steps
-  /// inform neither the preferred speed and direction nor the interaction parameters.
-  /// false: always the walker (session-2 behaviour).
-  bool arrival_mode = true;
-  double arrival_time_constant_s = 1.0;  ///< RVO2's goal rule: the goal vector per 1 s
-  double mode_change_s = 10.0;  ///< mean time between walking/arriving changes (switch prior)
+  /// Walking/standing switching model: a pedestrian who stands still (arrived at a goal,
+  /// waiting) is tracked with zero velocity, and those steps inform neither the preferred speed
+  /// and direction nor the interaction parameters. false: always the walker (session 2).
+  bool standing_mode = true;
+  /// On a walking -> standing change the preferred speed is taken back to its value this long
+  /// before the first standing step (undoes the slow-down before a stop; 0 = not at all).
+  double stop_lookback_s = 1.5;
+  double mode_change_s = 10.0;  ///< mean time between walking/standing changes (switch prior)
   /// false (default): the EAKF members walk at their preferred velocity and the particles alone
   /// carry the ORCA interactions; true: the members also move with ORCA among the neighbours
   /// when the particles say that neighbours change the velocity now (the first version).
