@@ -89,7 +89,6 @@ struct Filter {
   std::uint64_t orca_evaluations = 0;
   double last_x = 0, last_y = 0;
   double p_standing = 0;  // posterior probability of the standing mode
-  int standing_steps = 0;
   bool standing = false;  // the last observed step was a standing one
   // The members' preferred speeds after recent walking steps (ring of kSpeedHistory entries),
   // to undo the deceleration before a stop (see step_track).
@@ -356,7 +355,6 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
       // A pedestrian standing (arrived at a goal, waiting): the walker model does not apply, so
       // the step says nothing about the preferred speed or direction, nor about the interaction
       // parameters (the particles predict a walker). The position is still tracked.
-      ++f.standing_steps;
       if (!f.standing) restore_speed_before_stop(f, tracks_.times_s[frame]);
       f.standing = true;
       const double forget = std::exp(-dt / s_.window_s);
