@@ -3,6 +3,7 @@
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
+#include <libavutil/cpu.h>
 #include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
@@ -105,6 +106,18 @@ std::string encode_png(const std::uint8_t* rgb, int linesize, int width, int hei
   return out;
 }
 
+// The x264 SIMD level for the stimulus videos. On CPUs with AVX-512, x264's AVX-512 code wrote a
+// different bitstream for identical frames in 1-10 % of encodes when another thread rendered
+// or encoded at the same time; limited to AVX2 it wrote the same bytes in every run (measured,
+// docs/stimuli.md "Determinism"). x264 checks its assembly against its C code, and the AVX2,
+// SSE4.2 and AVX-512 levels give identical bytes, so the limit changes no output. Every CPU
+// with AVX-512 has the whole set x264 calls "AVX2" (FMA3, BMI1/2, LZCNT); on other CPUs x264's
+// own detection already stays below AVX-512.
+std::string x264_cpu_options() {
+  if ((av_get_cpu_flags() & AV_CPU_FLAG_AVX512) != 0) return "asm=AVX2";
+  return "";
+}
+
 // x264 and the muxer log statistics for every file at the default level; errors are reported
 // through exceptions instead.
 void quiet_libav() {
@@ -157,11 +170,9 @@ void YuvConverter::convert(const Image& image, YuvFrame& out, int x_offset) {
 
 // ---- Mp4Writer ---------------------------------------------------------------------------
 
-// The encoder runs on a thread of its own that does nothing else: x264 (one thread, identical
-// input frames, checked by per-frame hashes) produced different bytes now and then when it ran
-// on the thread that also drives llvmpipe, never on a thread of its own (docs/stimuli.md,
-// "Determinism"). The thread also overlaps encoding with the caller's rendering of the next
-// frame; at most kQueuedFrames frames wait.
+// The encoder runs on a thread of its own, which overlaps encoding with the caller's rendering
+// of the next frame; at most kQueuedFrames frames wait. (It was introduced while chasing the
+// AVX-512 nondeterminism described at x264_cpu_options(), before its cause was found.)
 struct Mp4Writer::Impl {
   static constexpr std::size_t kQueuedFrames = 3;
   std::filesystem::path path, temp;
@@ -298,6 +309,8 @@ struct Mp4Writer::Impl {
     av_dict_set(&opts, "preset", settings.preset.c_str(), 0);
     av_dict_set(&opts, "crf", std::to_string(settings.crf).c_str(), 0);
     av_dict_set(&opts, "profile", "high", 0);
+    if (const std::string cpu = x264_cpu_options(); !cpu.empty())
+      av_dict_set(&opts, "x264-params", cpu.c_str(), 0);
     const int open = avcodec_open2(ctx, codec, &opts);
     av_dict_free(&opts);
     if (open < 0)

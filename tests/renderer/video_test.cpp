@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fixtures.h"
@@ -166,6 +168,34 @@ TEST_F(VideoTest, SameInputsGiveByteIdenticalMp4) {
   render_stimulus(scene, testing::three_agents(12), reference, settings, dir / "c.mp4", options);
   render_stimulus(scene, testing::three_agents(12), reference, settings, dir / "d.mp4", options);
   EXPECT_EQ(sha256_file(dir / "c.mp4"), sha256_file(dir / "d.mp4"));
+}
+
+// x264's AVX-512 code wrote other bytes for the same frames in about 1 % of encodes while another
+// thread rendered and encoded (docs/stimuli.md, "Determinism"); stimulus builds do exactly that.
+TEST_F(VideoTest, EncodesAreByteIdenticalWhileAnotherThreadRendersAndEncodes) {
+  settings.width = 192;
+  settings.height = 108;
+  settings.msaa_samples = 1;
+  const FrameSequence frames =
+      render_sequence(scene, testing::three_agents(45), settings, &character);
+  const auto dir = pdm::testing::temp_dir();
+  std::atomic<bool> stop{false};
+  std::jthread busy([&] {
+    for (int k = 0; !stop; ++k) {
+      const FrameSequence other =
+          render_sequence(scene, testing::three_agents(4 + k % 5), settings, &character);
+      render_stimulus(scene, testing::three_agents(4 + k % 5), other, settings, dir / "busy.mp4",
+                      options);
+    }
+  });
+  std::map<std::string, int> hashes;
+  for (int i = 0; i < 300; ++i) {
+    encode_sequence(frames, settings, dir / "same.mp4");
+    ++hashes[sha256_file(dir / "same.mp4")];
+  }
+  stop = true;
+  EXPECT_EQ(hashes.size(), 1U) << "the same frames gave " << hashes.size()
+                               << " different MP4s in 300 encodes";
 }
 
 TEST_F(VideoTest, FramesCanBeExportedAsPng) {

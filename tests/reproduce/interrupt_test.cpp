@@ -104,8 +104,10 @@ TEST(Reproduce, InterruptedRunResumesToTheSameResult) {
         << "stage " << stage << " finished before the interrupt but was run again:\n"
         << out_resumed;
   EXPECT_EQ(compare_trees(whole / "report", parted / "report", report_ignored_files()), "");
-  // The stage markers also hash the MP4s, whose bytes are not reproducible yet (docs/stimuli.md),
-  // so the tables the later stages computed are compared instead.
+  // The stage markers hash every stage's inputs and outputs, the MP4s among them. import.json is
+  // left out: study.db records the path of each imported file, and the two runs live in
+  // different folders.
+  EXPECT_EQ(compare_trees(whole / "stages", parted / "stages", {"import.json"}), "");
   EXPECT_EQ(compare_trees(whole / "labels", parted / "labels", {}), "");
 
   // A failing stage is named; the stages before it stay done; fixing the cause resumes.

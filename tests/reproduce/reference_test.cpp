@@ -1,6 +1,6 @@
 // The CI smoke test of the main job: `pdm reproduce --quick` into a fresh folder gives a report
-// byte-identical to the committed results/reference/ (timing.* excepted: wall-clock; and the MP4
-// hash lists until the MP4 bytes are reproducible, see report_ignored_files()). When it
+// byte-identical to the committed results/reference/, the MP4 hash lists included (timing.*
+// excepted: wall-clock; see report_ignored_files()). When it
 // fails after an intended change, regenerate with tools/update-reference.sh and review the diff.
 #include <gtest/gtest.h>
 

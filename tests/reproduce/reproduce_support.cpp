@@ -80,7 +80,7 @@ std::string compare_trees(const fs::path& expected, const fs::path& actual,
 }
 
 std::vector<std::string> report_ignored_files() {
-  return {"timing.md", "timing.html", "videos.sha256", "tables/manifest.json"};
+  return {"timing.md", "timing.html"};
 }
 
 std::map<std::string, std::string> recorded_video_hashes(const fs::path& shard_file) {
