@@ -1,10 +1,7 @@
 // The example programs run on a small synthetic crowd: their tables must say what the library
 // calls they wrap compute, and bad input must give a one-line error and exit status 1.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -21,22 +18,10 @@
 
 namespace {
 
-struct Outcome {
-  int status = -1;
-  std::string out;  // stdout and stderr
-};
+using Outcome = pdm::testing::ShellResult;
 
 Outcome run(const std::string& program, const std::string& arguments) {
-  const std::string command = program + " " + arguments + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return o;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr)
-    o.out += buffer.data();
-  const int raw = pclose(pipe);
-  o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return o;
+  return pdm::testing::run_shell(program + " " + arguments);
 }
 
 std::vector<std::vector<std::string>> table_rows(const std::string& text) {
@@ -80,7 +65,7 @@ TEST(IdentifyDominanceExample, PrintsOneRowPerPedestrianMatchingTheLibrary) {
   const auto dir = pdm::testing::temp_dir();
   const std::string file = write_crowd(dir);
   const Outcome o = run(PDM_EXAMPLE_IDENTIFY, file + " --seed 5 --threads 2");
-  ASSERT_EQ(o.status, 0) << o.out;
+  ASSERT_EQ(o.rc, 0) << o.out;
 
   const auto tracks = pdm::identify::read_tracks(file, {});
   pdm::identify::EstimatorSettings settings;
@@ -113,19 +98,19 @@ TEST(IdentifyDominanceExample, PrintsOneRowPerPedestrianMatchingTheLibrary) {
 TEST(IdentifyDominanceExample, BadInputIsOneLineAndExitStatusOne) {
   const auto dir = pdm::testing::temp_dir();
   const Outcome missing = run(PDM_EXAMPLE_IDENTIFY, (dir / "nope.csv").string());
-  EXPECT_EQ(missing.status, 1);
+  EXPECT_EQ(missing.rc, 1);
   EXPECT_NE(missing.out.find("identify_dominance: error: "), std::string::npos) << missing.out;
   EXPECT_NE(missing.out.find("nope.csv"), std::string::npos) << missing.out;
   EXPECT_EQ(std::count(missing.out.begin(), missing.out.end(), '\n'), 1) << missing.out;
   const Outcome usage = run(PDM_EXAMPLE_IDENTIFY, "");
-  EXPECT_EQ(usage.status, 1);
+  EXPECT_EQ(usage.rc, 1);
   EXPECT_NE(usage.out.find("usage:"), std::string::npos) << usage.out;
 }
 
 TEST(ComplementaryRobotExample, TakesTheComplementOfTheMeanDominance) {
   // Pedestrians at 0.2 and 0.4: d_des = mean(1 - d) = 0.7.
   const Outcome o = run(PDM_EXAMPLE_COMPLEMENTARY, "0.2 0.4");
-  ASSERT_EQ(o.status, 0) << o.out;
+  ASSERT_EQ(o.rc, 0) << o.out;
   EXPECT_NE(o.out.find("d_des = 0.7000"), std::string::npos) << o.out;
   const auto solution = pdm::navigation::solve_complementary(
       {}, pdm::navigation::CrowdSettings::default_robot_profile(), 0.7);
@@ -150,7 +135,7 @@ TEST(ComplementaryRobotExample, TakesTheComplementOfTheMeanDominance) {
 
 TEST(ComplementaryRobotExample, RefusesValuesOutsideTheUnitInterval) {
   const Outcome o = run(PDM_EXAMPLE_COMPLEMENTARY, "0.3 1.5");
-  EXPECT_EQ(o.status, 1);
+  EXPECT_EQ(o.rc, 1);
   EXPECT_NE(o.out.find("dominance 2: expected a number in [0, 1], got \"1.5\""), std::string::npos)
       << o.out;
 }
