@@ -7,7 +7,12 @@ std::string join_location(const std::string& file, long line, const std::string&
                           const std::string& message) {
   std::string out;
   if (!file.empty()) out += file;
-  if (line > 0) out += ":" + std::to_string(line);
+  if (line > 0) {
+    // Two appends, not ":" + std::to_string(line): gcc 12 warns -Wrestrict on that (GCC bug
+    // 105651).
+    out += ':';
+    out += std::to_string(line);
+  }
   if (!out.empty()) out += ": ";
   if (!field.empty()) out += field + ": ";
   out += message;

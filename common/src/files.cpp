@@ -24,8 +24,14 @@ std::string read_file(const fs::path& path) {
 
 fs::path temp_path_for(const fs::path& final_path) {
   static std::atomic<unsigned> counter{0};
-  const auto name = "." + final_path.filename().string() + ".tmp" + std::to_string(::getpid()) +
-                    "-" + std::to_string(counter++);
+  // Built by appends: "." + std::string&& trips gcc 12's -Wrestrict false positive (GCC bug
+  // 105651).
+  std::string name = ".";
+  name += final_path.filename().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
+  name += '-';
+  name += std::to_string(counter++);
   return final_path.parent_path() / name;
 }
 

@@ -13,14 +13,19 @@ std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   const long s = std::lround(seconds);
   char buffer[32];
-  if (s >= 3600) std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, (s / 60) % 60);
-  else if (s >= 60) std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(buffer, sizeof buffer, "%lds", s);
+  if (s >= 3600)
+    std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  else if (s >= 60)
+    std::snprintf(buffer, sizeof buffer, "%ldm%02lds", s / 60, s % 60);
+  else
+    std::snprintf(buffer, sizeof buffer, "%lds", s);
   return buffer;
 }
 }  // namespace
 
-void Progress::set_quiet(bool quiet) { g_quiet = quiet; }
+void Progress::set_quiet(bool quiet) {
+  g_quiet = quiet;
+}
 
 Progress::Progress(std::string label, long total, std::FILE* out)
     : label_(std::move(label)),
@@ -30,7 +35,9 @@ Progress::Progress(std::string label, long total, std::FILE* out)
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 void Progress::set_unit_name(std::string unit_name) {
   std::lock_guard lock(mutex_);
@@ -61,7 +68,11 @@ void Progress::draw(bool final_line) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string line = label_ + " " + std::to_string(done_);
-  if (total_ > 0) line += "/" + std::to_string(total_);
+  if (total_ > 0) {
+    line +=
+        '/';  // not "/" + std::to_string(...): gcc 12 -Wrestrict false positive (GCC bug 105651)
+    line += std::to_string(total_);
+  }
   if (units_ > 0 && elapsed > 0) {
     char rate[64];
     std::snprintf(rate, sizeof rate, "  %.1f %s/s", units_ / elapsed, unit_name_.c_str());
@@ -72,8 +83,10 @@ void Progress::draw(bool final_line) {
   } else if (total_ > 0 && done_ > 0) {
     line += "  ETA " + format_duration(elapsed / done_ * (total_ - done_));
   }
-  if (tty_) std::fprintf(out_, "\r\033[K%s%s", line.c_str(), final_line ? "\n" : "");
-  else std::fprintf(out_, "%s\n", line.c_str());
+  if (tty_)
+    std::fprintf(out_, "\r\033[K%s%s", line.c_str(), final_line ? "\n" : "");
+  else
+    std::fprintf(out_, "%s\n", line.c_str());
   std::fflush(out_);
 }
 

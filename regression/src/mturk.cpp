@@ -145,8 +145,10 @@ std::string mturk_batch_results(const Panel& panel, std::span<const PlanSlot> pl
   std::string out;
   auto write_row = [&out](const std::vector<std::string>& row) {
     if (!out.empty()) out += "\r\n";
-    for (size_t i = 0; i < row.size(); ++i)
-      out += (i ? "," : "") + quoted(row[i]);
+    for (size_t i = 0; i < row.size(); ++i) {
+      if (i) out += ',';  // not (i ? "," : "") + ...: gcc 12 -Wrestrict false positive (bug 105651)
+      out += quoted(row[i]);
+    }
   };
   write_row(header);
   for (size_t s = 0; s < plan.size() && s < panel.participants.size(); ++s) {

@@ -36,8 +36,13 @@ constexpr FloatKey kFloatKeys[] = {
 double number(std::string_view assignment, std::string_view value, double min, double max,
               bool min_open) {
   const auto v = parse_double(value);
-  const std::string range =
-      std::string(min_open ? "(" : "[") + format_double(min) + ", " + format_double(max) + "]";
+  // Appended piece by piece: string&& + string&& trips gcc 12's -Wrestrict false positive
+  // (GCC bug 105651).
+  std::string range = min_open ? "(" : "[";
+  range += format_double(min);
+  range += ", ";
+  range += format_double(max);
+  range += ']';
   if (!v || !std::isfinite(*v) || (min_open ? *v <= min : *v < min) || *v > max)
     fail(assignment, "expected a number in " + range + ", got \"" + std::string(value) + "\"");
   return *v;

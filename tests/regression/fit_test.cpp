@@ -134,8 +134,9 @@ void expect_matches_reference(const Dataset& data, const FitOptions& options) {
   ASSERT_EQ(f.coefficients.size(), ref.beta.size());
   for (size_t j = 0; j < ref.beta.size(); ++j) {
     EXPECT_NEAR(f.coefficients[j].estimate, static_cast<double>(ref.beta[j]), 1e-9) << j;
-    if (options.form != FitForm::ridge)
+    if (options.form != FitForm::ridge) {
       EXPECT_NEAR(f.coefficients[j].std_error, static_cast<double>(ref.se[j]), 1e-9) << j;
+    }
   }
   const LoocvResult cv = leave_one_out(data, options);
   for (size_t i = 0; i < x.size(); ++i) {

@@ -97,8 +97,11 @@ TEST(Panel, VideoEffectsHaveTheConfiguredSpread) {
   RaterModel model;
   model.video_sd = 0.1;
   std::vector<PanelVideo> videos;
-  for (int i = 0; i < 4000; ++i)
-    videos.push_back({"V" + std::to_string(i), "pass_through", default_motion_parameters()});
+  for (int i = 0; i < 4000; ++i) {
+    std::string id = "V";  // not "V" + std::to_string(i): gcc 12 -Wrestrict (GCC bug 105651)
+    id += std::to_string(i);
+    videos.push_back({id, "pass_through", default_motion_parameters()});
+  }
   const auto panel = simulate_panel(videos, {}, constant_truth(0.5), model, 1);
   double sum = 0, sq = 0;
   for (double u : panel.perceived_dominance) {

@@ -123,7 +123,9 @@ TEST(NarrowExit, ShortHorizonAndHighSpeedExitSooner) {
     const RunSummary ref = run_scenario(base, o).summary;
     ASSERT_TRUE(d.highlighted_exit_time_s.has_value());
     ASSERT_TRUE(ref.highlighted_exit_time_s.has_value());
-    if (k == 0) EXPECT_LT(*d.highlighted_exit_time_s, 0.75 * *ref.highlighted_exit_time_s);
+    if (k == 0) {
+      EXPECT_LT(*d.highlighted_exit_time_s, 0.75 * *ref.highlighted_exit_time_s);
+    }
     sooner += *d.highlighted_exit_time_s < *ref.highlighted_exit_time_s ? 1 : 0;
     sum_dominant += *d.highlighted_exit_time_s;
     sum_reference += *ref.highlighted_exit_time_s;
