@@ -14,6 +14,10 @@ if(PDM_SANITIZE)
   target_compile_options(pdm_build_flags INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(pdm_build_flags INTERFACE -fsanitize=address,undefined)
+  # Every test (and the pdm processes it starts) reads the leak suppressions: only the
+  # fontconfig cache that cairo's text layout leaves behind (tools/lsan.supp says why).
+  set(PDM_SANITIZER_ENV
+    "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/lsan.supp:print_suppressions=0")
 endif()
 
 # pdm_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
@@ -42,8 +46,12 @@ function(pdm_add_test lib)
   set(target ${lib}_tests)
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE pdm_build_flags pdm::testing ${ARG_DEPS} GTest::gmock)
+  set(env "")
+  if(PDM_SANITIZE)
+    set(env ENVIRONMENT "${PDM_SANITIZER_ENV}")
+  endif()
   gtest_discover_tests(${target}
     TEST_PREFIX "${lib}/"
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} ${env}
     DISCOVERY_TIMEOUT 60)
 endfunction()
