@@ -270,12 +270,24 @@ FROM assignments a ORDER BY a.file_id, a.row, a.assignment_id)sql");
   }
 }
 
+// The path recorded in import_files: relative to the database's folder when the file lies under
+// it, else the bare file name (the row's sha256 identifies it), so the same run in another
+// folder records the same text.
+std::string stored_path(const std::filesystem::path& file, const std::filesystem::path& db) {
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::weakly_canonical(fs::absolute(db)).parent_path();
+  const fs::path rel = fs::weakly_canonical(fs::absolute(file)).lexically_relative(folder);
+  if (!rel.empty() && *rel.begin() != "..") return rel.generic_string();
+  return file.filename().string();
+}
+
 void import_one(Db& db, const Context& ctx, const std::filesystem::path& path,
-                ImportReport& report) {
+                const std::filesystem::path& db_path, ImportReport& report) {
   const std::string file = path.string();
   const std::string bytes = read_file(path);
   FileImport fi;
   fi.path = file;
+  fi.stored_path = stored_path(path, db_path);
   fi.sha256 = sha256_hex(bytes);
   {
     Stmt s(db, "SELECT kind, encoding FROM import_files WHERE sha256 = ?1");
@@ -293,7 +305,7 @@ void import_one(Db& db, const Context& ctx, const std::filesystem::path& path,
   Stmt f(db,
          "INSERT INTO import_files (path, sha256, kind, encoding, records, assignments_added, "
          "assignments_already_present) VALUES (?1, ?2, ?3, ?4, ?5, 0, 0)");
-  f.bind(1, file).bind(2, fi.sha256).bind(3, fi.kind).bind(4, fi.encoding);
+  f.bind(1, fi.stored_path).bind(2, fi.sha256).bind(3, fi.kind).bind(4, fi.encoding);
   f.bind(5, static_cast<std::int64_t>(parsed.size())).run();
   const std::int64_t file_id = sqlite3_last_insert_rowid(db.handle());
   Stmt exists(db, "SELECT 1 FROM assignments WHERE assignment_id = ?1");
@@ -352,7 +364,7 @@ ImportReport import_files(std::span<const std::filesystem::path> files,
   ImportReport report;
   report.videos_checked = !ctx.question_scenario.empty() || !ctx.plan.empty();
   for (const auto& path : files)
-    import_one(db, ctx, path, report);
+    import_one(db, ctx, path, options.db, report);
   fill_summary(db, report);
   return report;
 }

@@ -8,6 +8,7 @@
 #include "pdm/common/csv.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
+#include "pdm/common/random.h"
 #include "pdm/common/text.h"
 #include "text_encoding.h"
 
@@ -384,6 +385,9 @@ std::string format_mturk_batch_results(std::span<const SlotResponse> responses,
   };
   write_record(header);
   const std::string created = format_mturk_time(o.creation_time_utc_s);
+  std::string annotation = "BatchId:" + std::to_string(o.batch_id) + ";";
+  if (o.original_hit_template_id > 0)
+    annotation += "OriginalHitTemplateId:" + std::to_string(o.original_hit_template_id) + ";";
   const std::int64_t lifetime_s = 7 * 86400, auto_approval_s = 3 * 86400;
   for (size_t n = 0; n < responses.size(); ++n) {
     const SlotResponse& r = responses[n];
@@ -392,14 +396,20 @@ std::string format_mturk_batch_results(std::span<const SlotResponse> responses,
     const std::int64_t submit = r.submit_time_utc_s.value_or(accept + r.work_time_s.value_or(600));
     std::map<std::string, std::string> cell;
     cell["HITId"] = r.hit_id.empty() ? "3PDMHIT" + std::to_string(r.slot) : r.hit_id;
-    cell["HITTypeId"] = "3PDMTYPE" + std::to_string(o.batch_id);
+    cell["HITTypeId"] =
+        o.hit_type_id.empty() ? "3PDMTYPE" + std::to_string(o.batch_id) : o.hit_type_id;
     cell["Title"] = o.title;
-    cell["Description"] = "Watch six short crowd videos and rate the highlighted pedestrian.";
-    cell["Keywords"] = "video, rating, pedestrians, survey";
+    cell["Description"] = !o.description.empty()
+                              ? o.description
+                              : "Watch " +
+                                    std::to_string(r.input_videos.empty() ? r.ratings.size()
+                                                                          : r.input_videos.size()) +
+                                    " short crowd videos and rate the highlighted pedestrian.";
+    cell["Keywords"] = o.keywords;
     cell["Reward"] = o.reward;
     cell["CreationTime"] = created;
     cell["MaxAssignments"] = "1";
-    cell["RequesterAnnotation"] = "BatchId:" + std::to_string(o.batch_id) + ";";
+    cell["RequesterAnnotation"] = annotation;
     cell["AssignmentDurationInSeconds"] = "3600";
     cell["AutoApprovalDelayInSeconds"] = std::to_string(auto_approval_s);
     cell["Expiration"] = format_mturk_time(o.creation_time_utc_s + lifetime_s);
@@ -415,7 +425,7 @@ std::string format_mturk_batch_results(std::span<const SlotResponse> responses,
     cell["WorkTimeInSeconds"] = std::to_string(submit - accept);
     for (const char* rate :
          {"LifetimeApprovalRate", "Last30DaysApprovalRate", "Last7DaysApprovalRate"})
-      cell[rate] = "100% (1/1)";
+      cell[rate] = o.approval_rate;
     cell["Input.slot"] = r.slot > 0 ? std::to_string(r.slot) : "";
     cell["Input.scenario"] = r.scenario;
     std::string videos;
@@ -440,6 +450,40 @@ std::string format_mturk_batch_results(std::span<const SlotResponse> responses,
     write_record(fields);
   }
   return out;
+}
+
+namespace {
+
+constexpr std::uint64_t kSyntheticStream = 0x55;
+
+std::string random_token(Rng& rng, size_t length) {
+  static constexpr std::string_view kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  std::string s;
+  while (s.size() < length)
+    s += kAlphabet[rng.below(kAlphabet.size())];
+  return s;
+}
+
+}  // namespace
+
+void make_synthetic_batch(std::span<SlotResponse> responses, MturkBatchOptions& o,
+                          std::uint64_t seed) {
+  Rng batch(stream_seed(seed, kSyntheticStream, ~0ULL));
+  o.hit_type_id = random_token(batch, 30);
+  o.batch_id = 4000000 + static_cast<long>(batch.below(999999));
+  o.original_hit_template_id = 900000000 + static_cast<long>(batch.below(99999999));
+  o.approval_rate = "0% (0/0)";
+  for (size_t n = 0; n < responses.size(); ++n) {
+    SlotResponse& r = responses[n];
+    Rng rng(stream_seed(seed, kSyntheticStream, n));
+    const std::int64_t accept =
+        o.creation_time_utc_s + 300 + static_cast<std::int64_t>(rng.below(5 * 86400));
+    r.hit_id = random_token(rng, 30);
+    std::string assignment = random_token(rng, 30);
+    if (r.assignment_id.empty()) r.assignment_id = std::move(assignment);
+    r.accept_time_utc_s = accept;
+    r.submit_time_utc_s = accept + r.work_time_s.value_or(600);
+  }
 }
 
 void write_mturk_batch_results(const std::filesystem::path& path,

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "db_probe.h"
 #include "pdm/common/csv.h"
 #include "pdm/common/error.h"
@@ -167,6 +169,33 @@ TEST(Import, SameFileTwiceAndSameAssignmentsInAnotherFileChangeNothing) {
   EXPECT_EQ(test::scalar(s.db, "SELECT count(*) FROM import_files"), "2");
 }
 
+// import_files.path never holds an absolute path: relative to the database's folder for files
+// under it, the bare name otherwise; so two copies of a run folder record the same rows.
+TEST(Import, StoresPathsRelativeToTheDatabaseFolder) {
+  const fs::path root = pdm::testing::temp_dir();
+  const fs::path outside = root / "downloads" / "Batch_7_batch_results.csv";
+  fs::create_directories(outside.parent_path());
+  fs::copy_file(fixture("batch_raw.csv"), outside);
+  std::vector<std::string> rows[2];
+  for (int copy = 0; copy < 2; ++copy) {
+    const fs::path run = root / ("run" + std::to_string(copy)) / "deep";
+    fs::create_directories(run / "ratings");
+    fs::copy_file(fixture("batch_resaved_cp1252.csv"), run / "ratings" / "batch.csv");
+    ImportOptions o;
+    o.db = run / "study.db";
+    const ImportReport r =
+        import_files(std::vector<fs::path>{run / "ratings/batch.csv", outside}, o);
+    ASSERT_EQ(r.files.size(), 2u);
+    EXPECT_EQ(r.files[0].path, (run / "ratings/batch.csv").string());  // messages: as given
+    EXPECT_EQ(r.files[0].stored_path, "ratings/batch.csv");
+    EXPECT_EQ(r.files[1].stored_path, "Batch_7_batch_results.csv");
+    rows[copy] = test::query(o.db, "SELECT path, sha256, kind FROM import_files ORDER BY id");
+  }
+  ASSERT_EQ(rows[0].size(), 2u);
+  EXPECT_EQ(rows[0][0].substr(0, 18), "ratings/batch.csv|");
+  EXPECT_EQ(rows[0], rows[1]);
+}
+
 TEST(Import, BadInputNamesFileRowAndColumnAndLeavesDatabaseIntact) {
   Study s;
   s.import({fixture("batch_resaved_cp1252.csv")});
@@ -325,6 +354,63 @@ TEST(MturkTime, PacificTimeBothWays) {
   EXPECT_FALSE(parse_mturk_time("2020-03-02 22:08:57"));
   EXPECT_FALSE(parse_mturk_time("Mon Mar 02 22:08:57 CET 2020"));
   EXPECT_FALSE(parse_mturk_time("Mon Foo 02 22:08:57 PST 2020"));
+}
+
+// Synthetic answers dressed as a real download: MTurk-like ids and times from the seed alone.
+TEST(MturkWriter, SyntheticBatchHasRealisticSeededCells) {
+  auto make = [](std::uint64_t seed) {
+    std::vector<SlotResponse> rows(40);
+    for (size_t n = 0; n < rows.size(); ++n) {
+      rows[n].participant = "AW" + std::to_string(n);
+      rows[n].slot = static_cast<int>(n) + 1;
+      rows[n].input_videos = {"C-01", "C-02"};
+      rows[n].work_time_s = 400 + static_cast<long>(n);
+      rows[n].attention_passed = true;
+      rows[n].ratings.push_back({1, "C-01", {1, 2, 3, 4}, 1});
+    }
+    MturkBatchOptions o;
+    make_synthetic_batch(rows, o, seed);
+    return format_mturk_batch_results(rows, o);
+  };
+  const std::string text = make(8);
+  EXPECT_EQ(text, make(8));
+  EXPECT_NE(text, make(9));
+  const auto table = parse_csv_table(text, "batch.csv", {});
+  ASSERT_EQ(table.rows.size(), 40u);
+  const auto col = [&](size_t row, const char* name) {
+    return table.rows[row].fields[*table.column(name)];
+  };
+  const MturkBatch back = parse_mturk_batch_results(text, "batch.csv");
+  std::set<std::string> hits, assignments;
+  bool pst = false, pdt = false;
+  for (size_t n = 0; n < 40; ++n) {
+    EXPECT_EQ(table.rows[n].fields.size(), table.header.size() - 2);  // as raw downloads
+    EXPECT_EQ(col(n, "HITId").size(), 30u);
+    EXPECT_EQ(col(n, "HITTypeId"), col(0, "HITTypeId"));
+    EXPECT_EQ(col(n, "HITTypeId").size(), 30u);
+    EXPECT_TRUE(col(n, "RequesterAnnotation").starts_with("BatchId:"))
+        << col(n, "RequesterAnnotation");
+    EXPECT_NE(col(n, "RequesterAnnotation").find(";OriginalHitTemplateId:"), std::string::npos);
+    EXPECT_EQ(col(n, "Last30DaysApprovalRate"), "0% (0/0)");
+    EXPECT_EQ(col(n, "Description"),
+              "Watch 2 short crowd videos and rate the highlighted pedestrian.");
+    hits.insert(col(n, "HITId"));
+    const SlotResponse& r = back.rows[n].response;
+    assignments.insert(r.assignment_id);
+    EXPECT_EQ(r.assignment_id.size(), 30u);
+    ASSERT_TRUE(r.accept_time_utc_s && r.submit_time_utc_s);
+    EXPECT_GE(*r.accept_time_utc_s, MturkBatchOptions{}.creation_time_utc_s + 300);
+    EXPECT_LT(*r.accept_time_utc_s, MturkBatchOptions{}.creation_time_utc_s + 300 + 5 * 86400);
+    EXPECT_EQ(*r.submit_time_utc_s - *r.accept_time_utc_s, 400 + static_cast<long>(n));
+    EXPECT_EQ(r.work_time_s, 400 + static_cast<long>(n));
+    for (const char* t : {"AcceptTime", "AutoApprovalTime"}) {
+      pst = pst || col(n, t).find(" PST ") != std::string::npos;
+      pdt = pdt || col(n, t).find(" PDT ") != std::string::npos;
+    }
+  }
+  EXPECT_EQ(hits.size(), 40u);
+  EXPECT_EQ(assignments.size(), 40u);
+  EXPECT_TRUE(pst && pdt);  // the batch spans the DST change of Mar 08 2020
 }
 
 }  // namespace

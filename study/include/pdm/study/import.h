@@ -22,7 +22,8 @@ struct ImportOptions {
 };
 
 struct FileImport {
-  std::string path;
+  std::string path;         ///< as given (what messages and the report table show)
+  std::string stored_path;  ///< as recorded: relative to the database's folder, else file name
   std::string sha256;
   std::string kind;      ///< "mturk-batch-results" or "site-export"
   std::string encoding;  ///< as detected (MTurk CSVs)

@@ -37,10 +37,26 @@ MturkBatch parse_mturk_batch_results(std::string_view bytes, std::string_view so
 /// Settings of the HIT-level columns the writer fills in (not read back by the importer).
 struct MturkBatchOptions {
   std::string title = "Rate how pedestrians in short videos come across";
+  /// "" = "Watch <n> short crowd videos and rate the highlighted pedestrian." (n per row).
+  std::string description;
+  std::string keywords = "video, rating, pedestrians, survey";
   std::string reward = "$0.50";
   std::int64_t creation_time_utc_s = 1583215737;  ///< Tue Mar 03 06:08:57 UTC 2020
   long batch_id = 1;
+  std::string hit_type_id;            ///< "" = "3PDMTYPE<batch_id>"
+  long original_hit_template_id = 0;  ///< > 0: added to RequesterAnnotation, as the site does
+  std::string approval_rate = "100% (1/1)";  ///< the three *ApprovalRate cells
 };
+
+/// Makes answers that were never on MTurk (a synthetic rater panel) look like a real batch
+/// download, drawn from `seed` alone: a 30-character HITTypeId, BatchId and
+/// OriginalHitTemplateId in `options`; per row a 30-character HITId and, when empty,
+/// AssignmentId; an AcceptTime 5 min to 5 days after creation and SubmitTime = AcceptTime +
+/// work time (600 s when unset); approval rates "0% (0/0)" (new workers). With the default
+/// creation time, AutoApprovalTime and Expiration fall after the US DST change of Mar 08 2020,
+/// so rows mix PST and PDT as real batches do. Same responses and seed => same cells.
+void make_synthetic_batch(std::span<SlotResponse> responses, MturkBatchOptions& options,
+                          std::uint64_t seed);
 
 /// The batch results text: MTurk's 27 fixed columns, Input.slot, Input.scenario, Input.videos,
 /// the Answer.* columns (docs/formats.md) sorted in byte order, Approve, Reject; every field
