@@ -9,7 +9,7 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/models/paper.json PDM_PAPER_MODEL_JSON)
 configure_file(src/builtin_models.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_models.cpp @ONLY)
 
 pdm_add_library(regression
-  SOURCES src/dataset.cpp src/fit.cpp src/stats.cpp src/model.cpp src/predict.cpp src/panel.cpp src/mturk.cpp
+  SOURCES src/dataset.cpp src/fit.cpp src/stats.cpp src/model.cpp src/predict.cpp src/panel.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_models.cpp
   PUBLIC_DEPS pdm::common Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

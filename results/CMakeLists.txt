@@ -11,7 +11,8 @@ pdm_add_library(results
 # Stimulus-set build and its analyses (`pdm stimuli build|merge|analyse`): here rather than in
 # study/ because they need the renderer, which study/ may not use (DESIGN.md §1).
 find_package(nlohmann_json 3.11 REQUIRED)
-target_sources(pdm_results PRIVATE src/stimulus_build.cpp src/stimulus_analysis.cpp)
+target_sources(pdm_results PRIVATE src/stimulus_build.cpp src/stimulus_analysis.cpp
+                                   src/synthetic_ratings.cpp)
 target_link_libraries(pdm_results PUBLIC pdm::renderer pdm::scenarios pdm::study
                                   PRIVATE nlohmann_json::nlohmann_json)
 

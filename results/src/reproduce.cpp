@@ -25,6 +25,7 @@
 #include "pdm/results/navigation_figure.h"
 #include "pdm/results/stimulus_analysis.h"
 #include "pdm/results/stimulus_build.h"
+#include "pdm/results/synthetic_ratings.h"
 #include "pdm/scenarios/study.h"
 #include "pdm/study/design.h"
 #include "pdm/study/import.h"
@@ -243,20 +244,12 @@ StageResult stage_ratings(Context& c) {
   }
   const study::Manifest m = read_set_manifest(c);
   const study::Plan plan = study::read_plan(c.at("plan.csv"), m);
-  std::vector<regression::PanelVideo> videos;
-  for (const auto& e : m.entries)
-    if (e.role == study::VideoRole::question) videos.push_back({e.id, e.scenario, e.parameters});
-  std::vector<regression::PlanSlot> slots;
-  for (const auto& s : plan.slots)
-    slots.push_back({s.slot, s.scenario, s.videos});
   const regression::RaterModel raters;
-  regression::Panel panel;
-  const std::string csv = regression::simulate_batch_results(
-      videos, slots, regression::load_model("paper"), raters, c.options.seed, &panel);
-  write_file_atomic(c.at("ratings/synthetic_batch_results.csv"), csv);
-  int careless = 0;
-  for (const auto& p : panel.participants)
-    careless += p.careless ? 1 : 0;
+  const SyntheticBatch batch =
+      synthetic_mturk_batch(m, plan, regression::load_model("paper"), raters, c.options.seed);
+  write_file_atomic(c.at("ratings/synthetic_batch_results.csv"), batch.csv);
+  const regression::Panel& panel = batch.panel;
+  const int careless = batch.careless;
   summary["synthetic"] = true;
   summary["truth"] = "paper";
   summary["participants"] = panel.participants.size();

@@ -115,9 +115,16 @@ TEST(Panel, VideoEffectsHaveTheConfiguredSpread) {
 TEST(Panel, SameSeedSameAnswersOtherSeedOtherAnswers) {
   const auto videos = uniform_design(12, 1);
   const auto plan = balanced_plan(videos, 60, 6, 1);
-  const auto a = mturk_batch_results(simulate_panel(videos, plan, paper_model(), {}, 8), plan);
-  const auto b = mturk_batch_results(simulate_panel(videos, plan, paper_model(), {}, 8), plan);
-  const auto c = mturk_batch_results(simulate_panel(videos, plan, paper_model(), {}, 9), plan);
+  // Every answer of every participant, in plan order.
+  auto answers = [&](std::uint64_t seed) {
+    std::vector<int> out;
+    for (const auto& p : simulate_panel(videos, plan, paper_model(), {}, seed).participants)
+      for (const auto& a : p.answers)
+        out.insert(out.end(), a.items.begin(), a.items.end());
+    return out;
+  };
+  const auto a = answers(8), b = answers(8), c = answers(9);
+  ASSERT_EQ(a.size(), 60u * 6u * 4u);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
 }
@@ -158,47 +165,6 @@ TEST(Panel, RefusesUnknownVideosAndBadSettings) {
   RaterModel bad;
   bad.careless_share = 1.5;
   EXPECT_THROW((void)simulate_panel(videos, {}, paper_model(), bad, 1), InputError);
-}
-
-TEST(MturkCsv, HasTheFixedColumnsSortedAnswersAndRealisticCells) {
-  const auto videos = uniform_design(12, 3);
-  const auto plan = balanced_plan(videos, 40, 6, 3);
-  const auto panel = simulate_panel(videos, plan, paper_model(), {}, 3);
-  const std::string text = mturk_batch_results(panel, plan);
-  EXPECT_EQ(text.substr(0, 10), "\"HITId\",\"H");
-  EXPECT_NE(text.find("\r\n"), std::string::npos);
-  EXPECT_EQ(text.find('\n'), text.find("\r\n") + 1);  // CRLF, no bare LF
-  EXPECT_NE(text.back(), '\n');                       // no break after the last record
-  const auto table = parse_csv_table(text, "batch.csv");
-  ASSERT_EQ(table.rows.size(), 40u);
-  EXPECT_EQ(table.header[26], "Last7DaysApprovalRate");
-  EXPECT_EQ(table.header[27], "Input.slot");
-  EXPECT_EQ(table.header[29], "Input.videos");
-  EXPECT_EQ(table.header[table.header.size() - 2], "Approve");
-  EXPECT_EQ(table.header.back(), "Reject");
-  const std::vector<std::string> answers(table.header.begin() + 30, table.header.end() - 2);
-  EXPECT_TRUE(std::is_sorted(answers.begin(), answers.end()));
-  EXPECT_EQ(answers.size(), 5u + 6u * 6u);
-  // Every field is quoted: the header has one quote pair per column.
-  const std::string first_line = text.substr(0, text.find("\r\n"));
-  EXPECT_EQ(std::count(first_line.begin(), first_line.end(), '"'),
-            static_cast<long>(2 * table.header.size()));
-  const auto& row = table.rows[0].fields;
-  ASSERT_EQ(row.size(), table.header.size());
-  EXPECT_EQ(row[*table.column("Input.videos")],
-            plan[0].videos[0] + ";" + plan[0].videos[1] + ";" + plan[0].videos[2] + ";" +
-                plan[0].videos[3] + ";" + plan[0].videos[4] + ";" + plan[0].videos[5]);
-  EXPECT_EQ(row[*table.column("Answer.r1_video")], plan[0].videos[0]);
-  EXPECT_EQ(row[*table.column("CreationTime")], "Mon Mar 02 22:00:00 PST 2020");
-  EXPECT_EQ(row[*table.column("Expiration")], "Mon Mar 09 23:00:00 PDT 2020");  // after DST
-  EXPECT_EQ(row[*table.column("Reward")], "$1.50");
-  EXPECT_EQ(row[*table.column("AssignmentStatus")], "Submitted");
-  EXPECT_EQ(row[*table.column("HITId")].size(), 30u);
-  EXPECT_EQ(row[*table.column("WorkerId")], panel.participants[0].worker_id);
-  EXPECT_EQ(row[*table.column("Answer.r3_dominant")],
-            std::to_string(panel.participants[0].answers[2].items[2]));
-  EXPECT_EQ(row[*table.column("WorkTimeInSeconds")],
-            std::to_string(panel.participants[0].work_time_s));
 }
 
 }  // namespace

@@ -1,1 +1,2 @@
-pdm_add_test(results SOURCES plot_test.cpp fit_report_test.cpp DEPS pdm::results pdm::regression)
+pdm_add_test(results SOURCES plot_test.cpp fit_report_test.cpp synthetic_ratings_test.cpp
+  DEPS pdm::results pdm::regression)

@@ -88,19 +88,4 @@ std::vector<PlanSlot> balanced_plan(std::span<const PanelVideo> videos, int part
 /// ranges (Max Neighbors rounded), ids "<code>-<NN>".
 std::vector<PanelVideo> uniform_design(int per_scenario, std::uint64_t seed);
 
-/// Superseded: the MTurk batch format belongs to study (study::make_synthetic_batch and
-/// study::format_mturk_batch_results; `pdm study simulate-raters` shows the mapping). Kept only
-/// until `pdm reproduce` (results/src/reproduce.cpp) switches; new code must not call it.
-/// MTurk batch results CSV (docs/formats.md "MTurk answers"): 27 fixed columns, Input.slot,
-/// Input.scenario, Input.videos, Answer.* in byte order, Approve, Reject; every field quoted,
-/// CRLF between records and none after the last (as raw downloads), Approve/Reject present and
-/// empty on every row. Times are US Pacific (PST/PDT) from a fixed epoch, so output is seeded.
-std::string mturk_batch_results(const Panel& panel, std::span<const PlanSlot> plan);
-
-/// simulate_panel then mturk_batch_results (what `pdm reproduce` writes; superseded as above).
-std::string simulate_batch_results(std::span<const PanelVideo> videos,
-                                   std::span<const PlanSlot> plan, const Model& truth,
-                                   const RaterModel& raters, std::uint64_t seed,
-                                   Panel* panel_out = nullptr);
-
 }  // namespace pdm::regression
