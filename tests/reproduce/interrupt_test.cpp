@@ -104,10 +104,9 @@ TEST(Reproduce, InterruptedRunResumesToTheSameResult) {
         << "stage " << stage << " finished before the interrupt but was run again:\n"
         << out_resumed;
   EXPECT_EQ(compare_trees(whole / "report", parted / "report", report_ignored_files()), "");
-  // The stage markers hash every stage's inputs and outputs, the MP4s among them. import.json is
-  // left out: study.db records the path of each imported file, and the two runs live in
-  // different folders.
-  EXPECT_EQ(compare_trees(whole / "stages", parted / "stages", {"import.json"}), "");
+  // The stage markers hash every stage's inputs and outputs, the MP4s and study.db among them
+  // (study.db records imported files relative to its folder, so two run folders agree).
+  EXPECT_EQ(compare_trees(whole / "stages", parted / "stages", {}), "");
   EXPECT_EQ(compare_trees(whole / "labels", parted / "labels", {}), "");
 
   // A failing stage is named; the stages before it stay done; fixing the cause resumes.
