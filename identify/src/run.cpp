@@ -62,8 +62,10 @@ std::string pedestrians_csv(const IdentifyResult& result, const std::string& pro
     for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
       const auto& p = e.parameters[k];
       out << ',' << f6(p.mean) << ',' << f6(p.sd) << ',' << identifiability_name(p.identifiability);
-      if (p.outside_study_box)
-        outside += (outside.empty() ? "" : ";") + std::string(kMotionParameters[k].key);
+      if (p.outside_study_box) {
+        if (!outside.empty()) outside += ';';
+        outside += kMotionParameters[k].key;
+      }
     }
     out << ',' << outside << ',' << f6(e.dominance) << ',' << f6(e.dominance_sd) << ','
         << f6(e.dominance_low) << ',' << f6(e.dominance_high) << '\n';

@@ -73,7 +73,8 @@ struct Renderer {
 
   void operator()(const Heading& h) {
     md += std::string(static_cast<size_t>(h.level), '#') + " " + h.text + "\n\n";
-    const std::string tag = "h" + std::to_string(h.level);
+    std::string tag = "h";  // appends, not "h" + ...: gcc 12 -Wrestrict (GCC bug 105651)
+    tag += std::to_string(h.level);
     html += "<" + tag + ">" + html_escape(h.text) + "</" + tag + ">\n";
   }
   void operator()(const Paragraph& p) {
@@ -83,16 +84,22 @@ struct Renderer {
   void operator()(const Table& t) {
     auto align = [&](size_t j) { return j < t.right_align.size() && t.right_align[j]; };
     md += "|";
-    for (const auto& h : t.header)
-      md += " " + md_cell(h) + " |";
+    for (const auto& h : t.header) {
+      md += " ";
+      md += md_cell(h);
+      md += " |";
+    }
     md += "\n|";
     for (size_t j = 0; j < t.header.size(); ++j)
       md += align(j) ? " ---: |" : " --- |";
     md += "\n";
     for (const auto& row : t.rows) {
       md += "|";
-      for (const auto& c : row)
-        md += " " + md_cell(c) + " |";
+      for (const auto& c : row) {
+        md += " ";
+        md += md_cell(c);
+        md += " |";
+      }
       md += "\n";
     }
     md += "\n";
@@ -136,8 +143,13 @@ struct Renderer {
   void operator()(const PageLink& l) {
     md += "[" + l.text + "](" + (l.md_stem.empty() ? l.stem : l.md_stem) + ".md)" +
           (l.note.empty() ? "" : " " + l.note) + "\n\n";
+    std::string note;  // appended, not " " + ...: gcc 12 -Wrestrict (GCC bug 105651)
+    if (!l.note.empty()) {
+      note = " ";
+      note += html_escape(l.note);
+    }
     html += "<p><a href=\"" + html_escape(l.stem) + ".html\">" + html_escape(l.text) + "</a>" +
-            (l.note.empty() ? "" : " " + html_escape(l.note)) + "</p>\n";
+            note + "</p>\n";
   }
 };
 

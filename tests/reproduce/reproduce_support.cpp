@@ -28,7 +28,9 @@ std::vector<std::string> quick_args(const fs::path& run) {
 }
 
 std::pair<int, std::string> run_reproduce_quick(const fs::path& run) {
-  std::string command = "'" + pdm_binary().string() + "'";
+  std::string command = "'";  // appends: gcc 12 -Wrestrict (GCC bug 105651)
+  command += pdm_binary().string();
+  command += "'";
   for (const auto& a : quick_args(run))
     command += " '" + a + "'";
   command += " 2>&1";

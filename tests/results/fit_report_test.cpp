@@ -36,11 +36,17 @@ Study write_study(const std::filesystem::path& dir, std::uint64_t seed) {
   for (const auto& v : videos) {
     const auto& m = means.at(v.id);
     labels += v.id + "," + v.scenario + "," + std::to_string(m.count[0]);
-    for (double x : m.mean)
-      labels += "," + format_double(x);
-    labels += "," + format_double(m.d()) + ",,";
-    for (double p : v.parameters)
-      labels += "," + format_double(p);
+    for (double x : m.mean) {
+      labels += ",";
+      labels += format_double(x);
+    }
+    labels += ",";
+    labels += format_double(m.d());
+    labels += ",,";
+    for (double p : v.parameters) {
+      labels += ",";
+      labels += format_double(p);
+    }
     labels += "\n";
   }
   std::string long_form = "participant,video,item,value\n";

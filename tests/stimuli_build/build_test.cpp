@@ -215,8 +215,10 @@ TEST(StimuliBuild, InterruptedBuildResumesWithOnlyTheMissingVideo) {
   const std::string original = sha256_file(set / victim.video);
   fs::remove(set / victim.video);
   // What a killed writer leaves behind: a temporary file beside the output.
-  const fs::path stale =
-      set / "videos" / ("." + fs::path(victim.video).filename().string() + ".tmp1-0");
+  std::string stale_name = ".";  // appends: gcc 12 -Wrestrict (GCC bug 105651)
+  stale_name += fs::path(victim.video).filename().string();
+  stale_name += ".tmp1-0";
+  const fs::path stale = set / "videos" / stale_name;
   write_file_atomic(stale, "half a video");
   // The manifest of an interrupted whole-set build has no hashes yet: only the shard record.
   study::Manifest unmerged = m;
