@@ -109,8 +109,9 @@ std::string encode_png(const std::uint8_t* rgb, int linesize, int width, int hei
 // The x264 SIMD level for the stimulus videos. On CPUs with AVX-512, x264's AVX-512 code wrote a
 // different bitstream for identical frames in 1-10 % of encodes when another thread rendered
 // or encoded at the same time; limited to AVX2 it wrote the same bytes in every run (measured,
-// docs/stimuli.md "Determinism"). x264 checks its assembly against its C code, and the AVX2,
-// SSE4.2 and AVX-512 levels give identical bytes, so the limit changes no output. Every CPU
+// docs/stimuli.md "Determinism"). The two levels are not bit-exact everywhere: 2 of the 52
+// full-size default videos have other bytes at AVX2 than at AVX-512 (each level is
+// deterministic on its own). Every CPU
 // with AVX-512 has the whole set x264 calls "AVX2" (FMA3, BMI1/2, LZCNT); on other CPUs x264's
 // own detection already stays below AVX-512.
 std::string x264_cpu_options() {
