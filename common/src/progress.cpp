@@ -69,8 +69,8 @@ void Progress::draw(bool final_line) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string line = label_ + " " + std::to_string(done_);
   if (total_ > 0) {
-    line +=
-        '/';  // not "/" + std::to_string(...): gcc 12 -Wrestrict false positive (GCC bug 105651)
+    // Two appends, not "/" + std::to_string(...): gcc 12 -Wrestrict false positive (bug 105651).
+    line += '/';
     line += std::to_string(total_);
   }
   if (units_ > 0 && elapsed > 0) {

@@ -329,13 +329,7 @@ TrackSet subsample_tracks(const TrackSet& tracks, double min_step_s) {
   std::vector<double> increments;
   for (std::size_t k = 1; k < out.times_s.size(); ++k)
     increments.push_back(out.times_s[k] - out.times_s[k - 1]);
-  if (increments.empty()) {
-    out.nominal_dt_s = tracks.nominal_dt_s;
-  } else {
-    std::nth_element(increments.begin(), increments.begin() + increments.size() / 2,
-                     increments.end());
-    out.nominal_dt_s = increments[increments.size() / 2];
-  }
+  out.nominal_dt_s = increments.empty() ? tracks.nominal_dt_s : median(std::move(increments));
   return out;
 }
 
