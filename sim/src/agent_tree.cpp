@@ -45,6 +45,7 @@ void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uin
     node.max_y = std::max(node.max_y, p.y);
     node.min_y = std::min(node.min_y, p.y);
   }
+  node.split_axis = kNoSplit;
   if (end - begin <= kMaxLeafSize) return;
 
   // Split across the longer side (x only when strictly wider) at the box midpoint.
@@ -65,10 +66,13 @@ void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uin
       --right;
     }
   }
+  node.split = split;
+  node.split_axis = vertical ? kSplitX : kSplitY;
   if (left == begin) {
     // Everything on one side (coincident points): force one agent left.
     ++left;
     ++right;
+    node.split_axis = kNoSplit;  // the split value no longer separates the children
   }
   node.left = node_index + 1;
   node.right = node_index + 2 * (left - begin);

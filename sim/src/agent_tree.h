@@ -57,7 +57,8 @@ class AgentTree {
 
   /// The k nearest agents (k = list.capacity) within sqrt(range_sq) of agent `self`.
   void query(std::uint32_t self, Vec2 position, float range_sq, NeighborList& list) const {
-    if (!entries_.empty()) query_recursive(0, self, position, range_sq, list);
+    if (!entries_.empty())
+      query_recursive(start_node(position, range_sq), self, position, range_sq, list);
   }
 
   /// Agent indices in the tree's current (persistent) order.
@@ -77,7 +78,31 @@ class AgentTree {
     float max_x = 0.0F;
     float min_y = 0.0F;
     float max_y = 0.0F;
+    float split = 0.0F;  ///< left child: coordinate < split, right child: >= split
+    std::uint32_t split_axis = kNoSplit;
   };
+  // Node::split_axis: x, y, or none (a leaf, or a split that forced one agent left).
+  static constexpr std::uint32_t kSplitX = 0;
+  static constexpr std::uint32_t kSplitY = 1;
+  static constexpr std::uint32_t kNoSplit = 2;
+
+  // The deepest node, on the path to `p`, whose subtree holds every agent strictly within
+  // sqrt(range_sq) of p. An agent across a split plane is at least (p - split)^2 away, and that
+  // bound holds in float too (rounding is monotonic), so when it reaches the range the other
+  // side cannot contribute. The subtree's own walk then visits the in-range agents in the same
+  // order as a walk from the root would (the recursion visits a subtree contiguously), so the
+  // result is the same, without the box tests of the levels above.
+  std::uint32_t start_node(Vec2 p, float range_sq) const {
+    std::uint32_t index = 0;
+    for (;;) {
+      const Node& node = nodes_[index];
+      if (node.split_axis == kNoSplit) return index;
+      const float c = node.split_axis == kSplitX ? p.x : p.y;
+      const float gap = c - node.split;
+      if (!(gap * gap >= range_sq)) return index;
+      index = c < node.split ? node.left : node.right;
+    }
+  }
 
   void build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node);
 

@@ -1,5 +1,6 @@
 #include "pdm/sim/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -120,6 +121,30 @@ struct World::Impl {
     pref_velocities[i] = goal_vector;
   }
 
+  // The query's starting range. The k nearest (ties in the tree's visiting order) within the
+  // full range are the same for any starting range above the k-th nearest distance, so when the
+  // last list is full, the farthest of those k agents at their current positions bounds it
+  // (accepting distances equal to the bound). The tighter start prunes most of the tree walk
+  // and the insertions of agents that would be pushed out again. NaN falls back to the full range.
+  float neighbor_range_sq(std::uint32_t i, float full_range_sq) const {
+    const std::uint32_t k = neighbor_counts[i];
+    if (k == 0 || k != static_cast<std::uint32_t>(agent_settings[i].max_neighbors)) {
+      return full_range_sq;
+    }
+    const AgentNeighbor* last = neighbor_slots.data() + neighbor_offsets[i];
+    const Vec2 p = positions[i];
+    float bound = 0.0F;
+    for (std::uint32_t m = 0; m < k; ++m) {
+      const Vec2 q = positions[last[m].index];
+      const float dx = p.x - q.x;
+      const float dy = p.y - q.y;
+      const float dist_sq = dx * dx + dy * dy;  // as the leaf scan computes it
+      if (!(dist_sq <= bound)) bound = dist_sq;
+    }
+    if (!(bound < full_range_sq)) return full_range_sq;
+    return std::min(full_range_sq, std::nextafter(bound, full_range_sq));
+  }
+
   void compute_agent(std::uint32_t i, Scratch& s) {
     apply_goal(i);
     const AgentSettings& a = agent_settings[i];
@@ -142,7 +167,8 @@ struct World::Impl {
     detail::NeighborList list{neighbor_slots.data() + neighbor_offsets[i], 0,
                               static_cast<std::uint32_t>(a.max_neighbors)};
     if (a.max_neighbors > 0) {
-      agent_tree.query(i, self.position, detail::sqr(a.neighbor_dist_m), list);
+      agent_tree.query(i, self.position, neighbor_range_sq(i, detail::sqr(a.neighbor_dist_m)),
+                       list);
     }
     neighbor_counts[i] = list.size;
 
