@@ -1,5 +1,6 @@
 #include "agent_tree.h"
 
+#include <limits>
 #include <utility>
 
 namespace pdm::sim::detail {
@@ -14,9 +15,14 @@ void AgentTree::build(std::span<const Vec2> positions) {
   for (Entry& e : entries_)
     e.position = positions[e.index];
   if (!entries_.empty()) build_recursive(0, static_cast<std::uint32_t>(entries_.size()), 0);
-  xs_.resize(entries_.size());
-  ys_.resize(entries_.size());
-  ids_.resize(entries_.size());
+  const std::size_t padded = entries_.size() + kLeafLanes;
+  xs_.resize(padded);
+  ys_.resize(padded);
+  ids_.resize(padded);
+  for (std::size_t i = entries_.size(); i < padded; ++i) {
+    xs_[i] = ys_[i] = std::numeric_limits<float>::quiet_NaN();
+    ids_[i] = 0;
+  }
   for (std::size_t i = 0; i < entries_.size(); ++i) {
     xs_[i] = entries_[i].position.x;
     ys_[i] = entries_[i].position.y;
@@ -36,22 +42,27 @@ void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uin
   Node& node = nodes_[node_index];
   node.begin = begin;
   node.end = end;
-  node.min_x = node.max_x = entries_[begin].position.x;
-  node.min_y = node.max_y = entries_[begin].position.y;
+  float min_x = entries_[begin].position.x;
+  float max_x = min_x;
+  float min_y = entries_[begin].position.y;
+  float max_y = min_y;
   for (std::uint32_t i = begin + 1; i < end; ++i) {
     const Vec2 p = entries_[i].position;
-    node.max_x = std::max(node.max_x, p.x);
-    node.min_x = std::min(node.min_x, p.x);
-    node.max_y = std::max(node.max_y, p.y);
-    node.min_y = std::min(node.min_y, p.y);
+    max_x = std::max(max_x, p.x);
+    min_x = std::min(min_x, p.x);
+    max_y = std::max(max_y, p.y);
+    min_y = std::min(min_y, p.y);
   }
+  node.box[kMinX] = min_x;
+  node.box[kMaxX] = max_x;
+  node.box[kMinY] = min_y;
+  node.box[kMaxY] = max_y;
   node.split_axis = kNoSplit;
   if (end - begin <= kMaxLeafSize) return;
 
   // Split across the longer side (x only when strictly wider) at the box midpoint.
-  const bool vertical = node.max_x - node.min_x > node.max_y - node.min_y;
-  const float split =
-      vertical ? 0.5F * (node.max_x + node.min_x) : 0.5F * (node.max_y + node.min_y);
+  const bool vertical = max_x - min_x > max_y - min_y;
+  const float split = vertical ? 0.5F * (max_x + min_x) : 0.5F * (max_y + min_y);
   const auto coord = [vertical](const Entry& e) { return vertical ? e.position.x : e.position.y; };
   std::uint32_t left = begin;
   std::uint32_t right = end;
