@@ -5,25 +5,45 @@
 
 namespace pdm::sim::detail {
 
+namespace {
+
+// Subtrees at least this big, down to this depth, become OpenMP tasks in partition().
+constexpr std::uint32_t kTaskMinAgents = 1024;
+constexpr int kTaskDepth = 3;
+
+}  // namespace
+
 void AgentTree::build(std::span<const Vec2> positions) {
-  if (entries_.size() < positions.size()) {
-    for (std::size_t i = entries_.size(); i < positions.size(); ++i) {
+  prepare(positions.size());
+  for (std::size_t slot = 0; slot < entries_.size(); ++slot)
+    refresh_position(slot, positions);
+  partition();
+}
+
+void AgentTree::prepare(std::size_t agent_count) {
+  if (entries_.size() < agent_count) {
+    for (std::size_t i = entries_.size(); i < agent_count; ++i) {
       entries_.push_back({Vec2(), static_cast<std::uint32_t>(i)});
     }
     nodes_.resize(2 * entries_.size() - 1);
   }
-  for (Entry& e : entries_)
-    e.position = positions[e.index];
-  if (!entries_.empty()) build_recursive(0, static_cast<std::uint32_t>(entries_.size()), 0);
   const std::size_t padded = entries_.size() + kLeafLanes;
-  xs_.resize(padded);
-  ys_.resize(padded);
-  ids_.resize(padded);
-  for (std::size_t i = entries_.size(); i < padded; ++i) {
-    xs_[i] = ys_[i] = std::numeric_limits<float>::quiet_NaN();
-    ids_[i] = 0;
+  if (xs_.size() != padded) {
+    xs_.assign(padded, std::numeric_limits<float>::quiet_NaN());
+    ys_.assign(padded, std::numeric_limits<float>::quiet_NaN());
+    ids_.assign(padded, 0);
   }
-  for (std::size_t i = 0; i < entries_.size(); ++i) {
+}
+
+void AgentTree::partition() {
+  if (!entries_.empty()) {
+    build_recursive(0, static_cast<std::uint32_t>(entries_.size()), 0, kTaskDepth);
+  }
+}
+
+// The leaf's entries into the coordinate arrays the queries scan.
+void AgentTree::copy_leaf(std::uint32_t begin, std::uint32_t end) {
+  for (std::uint32_t i = begin; i < end; ++i) {
     xs_[i] = entries_[i].position.x;
     ys_[i] = entries_[i].position.y;
     ids_[i] = entries_[i].index;
@@ -38,7 +58,8 @@ std::vector<std::uint32_t> AgentTree::order() const {
   return out;
 }
 
-void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node_index) {
+void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node_index,
+                                int task_depth) {
   Node& node = nodes_[node_index];
   node.begin = begin;
   node.end = end;
@@ -58,7 +79,10 @@ void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uin
   node.box[kMinY] = min_y;
   node.box[kMaxY] = max_y;
   node.split_axis = kNoSplit;
-  if (end - begin <= kMaxLeafSize) return;
+  if (end - begin <= kMaxLeafSize) {
+    copy_leaf(begin, end);
+    return;
+  }
 
   // Split across the longer side (x only when strictly wider) at the box midpoint.
   const bool vertical = max_x - min_x > max_y - min_y;
@@ -89,8 +113,15 @@ void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uin
   node.right = node_index + 2 * (left - begin);
   const std::uint32_t left_child = node.left;
   const std::uint32_t right_child = node.right;
-  build_recursive(begin, left, left_child);
-  build_recursive(left, end, right_child);
+  if (task_depth > 0 && end - begin >= kTaskMinAgents) {
+#pragma omp task default(shared) firstprivate(begin, left, left_child, task_depth)
+    build_recursive(begin, left, left_child, task_depth - 1);
+    build_recursive(left, end, right_child, task_depth - 1);
+#pragma omp taskwait
+  } else {
+    build_recursive(begin, left, left_child, 0);
+    build_recursive(left, end, right_child, 0);
+  }
 }
 
 }  // namespace pdm::sim::detail

@@ -55,6 +55,18 @@ class AgentTree {
   /// Appends agents new since the last build, refreshes positions, re-partitions in place.
   void build(std::span<const Vec2> positions);
 
+  /// build() in phases, for a caller that runs it inside an OpenMP parallel region:
+  /// prepare() (one thread, outside the region) sizes the tree for `agent_count` agents;
+  /// refresh_position() for every slot (any thread, disjoint slots); then partition() on one
+  /// thread, which hands big subtrees to the team as OpenMP tasks. The result is the same as
+  /// build()'s for any number of threads: subtrees own disjoint entry and node ranges.
+  void prepare(std::size_t agent_count);
+  std::size_t size() const { return entries_.size(); }
+  void refresh_position(std::size_t slot, std::span<const Vec2> positions) {
+    entries_[slot].position = positions[entries_[slot].index];
+  }
+  void partition();
+
   /// The k nearest agents (k = list.capacity) within sqrt(range_sq) of agent `self`.
   void query(std::uint32_t self, Vec2 position, float range_sq, NeighborList& list) const {
     if (!entries_.empty())
@@ -108,7 +120,8 @@ class AgentTree {
     }
   }
 
-  void build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node);
+  void build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node, int task_depth);
+  void copy_leaf(std::uint32_t begin, std::uint32_t end);
 
   // Squared distances from p to the boxes of a node's two children, each summed in RVO2's
   // order: max(0, min x - p.x)^2 + max(0, p.x - max x)^2 + max(0, min y - p.y)^2 +

@@ -1,6 +1,7 @@
 #include "pdm/sim/world.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -142,7 +143,9 @@ struct World::Impl {
       if (!(dist_sq <= bound)) bound = dist_sq;
     }
     if (!(bound < full_range_sq)) return full_range_sq;
-    return std::min(full_range_sq, std::nextafter(bound, full_range_sq));
+    // The next float above the (finite, non-negative) bound.
+    const float above = std::bit_cast<float>(std::bit_cast<std::uint32_t>(bound) + 1U);
+    return std::min(full_range_sq, above);
   }
 
   void compute_agent(std::uint32_t i, Scratch& s) {
@@ -175,9 +178,11 @@ struct World::Impl {
     s.lines.clear();
     detail::add_obstacle_lines(self, s.obstacle_neighbors, obstacles.vertices(), s.lines);
     const std::size_t num_obstacle_lines = s.lines.size();
+    s.lines.resize(num_obstacle_lines + list.size);
+    Line* agent_lines = s.lines.data() + num_obstacle_lines;
     for (std::uint32_t k = 0; k < list.size; ++k) {
       const std::uint32_t j = list.data[k].index;
-      s.lines.push_back(detail::agent_line(self, positions[j], velocities[j], radii[j], i < j));
+      agent_lines[k] = detail::agent_line(self, positions[j], velocities[j], radii[j], i < j);
     }
     new_velocities[i] = detail::solve_velocity(s.lines, num_obstacle_lines, a.max_speed_mps,
                                                self.pref_velocity, s.proj_lines);
@@ -200,13 +205,20 @@ struct World::Impl {
   // loop), then, when `move` is set, everyone moves. Each iteration writes only its own agent.
   void run(bool move) {
     prepare();
-    agent_tree.build(positions);  // serial: the in-place partition order is part of the result
+    agent_tree.prepare(positions.size());
     const auto n = static_cast<std::int64_t>(positions.size());
     const int threads = settings.threads;
     const float dt = settings.time_step_s;
 #pragma omp parallel num_threads(threads) if (threads > 1)
     {
       Scratch& s = thread_scratch();
+      // The tree's in-place partition order is part of the result; its subtrees are
+      // independent, so the team shares them (tasks) without changing it.
+#pragma omp for schedule(static)
+      for (std::int64_t slot = 0; slot < n; ++slot)
+        agent_tree.refresh_position(static_cast<std::size_t>(slot), positions);
+#pragma omp single
+      agent_tree.partition();
 #pragma omp for schedule(static)
       for (std::int64_t i = 0; i < n; ++i)
         compute_agent(static_cast<std::uint32_t>(i), s);
