@@ -214,16 +214,19 @@ struct World::Impl {
       Scratch& s = thread_scratch();
       // The tree's in-place partition order is part of the result; its subtrees are
       // independent, so the team shares them (tasks) without changing it.
-#pragma omp for schedule(static)
-      for (std::int64_t slot = 0; slot < n; ++slot)
-        agent_tree.refresh_position(static_cast<std::size_t>(slot), positions);
 #pragma omp single
-      agent_tree.partition();
-#pragma omp for schedule(static)
+      {
+        for (std::size_t slot = 0; slot < agent_tree.size(); ++slot)
+          agent_tree.refresh_position(slot, positions);
+        agent_tree.partition();
+      }
+      // Dynamic chunks: a thread the machine delays does not hold up the rest (each agent's
+      // result depends only on the frozen state, not on which thread computes it).
+#pragma omp for schedule(dynamic, 64)
       for (std::int64_t i = 0; i < n; ++i)
         compute_agent(static_cast<std::uint32_t>(i), s);
       if (move) {
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
         for (std::int64_t i = 0; i < n; ++i)
           move_agent(static_cast<std::size_t>(i), dt);
       }
