@@ -3,6 +3,10 @@
 #include <cmath>
 #include <limits>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace pdm::sim::detail {
 namespace {
 
@@ -195,7 +199,129 @@ bool linear_program1(std::span<const Line> lines, std::size_t line_no, float rad
   return true;
 }
 
+#ifdef __SSE2__
+// Lane-wise select: a where mask is set, else b.
+__m128 select(__m128 mask, __m128 a, __m128 b) {
+  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+}
+
+// Four neighbours' lines (agent_line's three cases per lane), written to out[0..4).
+void agent_lines4(const SelfParams& self, const __m128 other[5], __m128 self_first, Line* out) {
+  const __m128 zero = _mm_setzero_ps();
+  const __m128 one = _mm_set1_ps(1.0F);
+  const __m128 rel_x = _mm_sub_ps(other[0], _mm_set1_ps(self.position.x));
+  const __m128 rel_y = _mm_sub_ps(other[1], _mm_set1_ps(self.position.y));
+  const __m128 vel_x = _mm_set1_ps(self.velocity.x);
+  const __m128 vel_y = _mm_set1_ps(self.velocity.y);
+  const __m128 rv_x = _mm_sub_ps(vel_x, other[2]);
+  const __m128 rv_y = _mm_sub_ps(vel_y, other[3]);
+  const __m128 dist_sq = _mm_add_ps(_mm_mul_ps(rel_x, rel_x), _mm_mul_ps(rel_y, rel_y));
+  const __m128 radius = _mm_add_ps(_mm_set1_ps(self.radius_m), other[4]);
+  const __m128 radius_sq = _mm_mul_ps(radius, radius);
+  const __m128 apart = _mm_cmpgt_ps(dist_sq, radius_sq);
+
+  // Apart: w from the cutoff centre (1 / time horizon).
+  const __m128 inv_th = _mm_set1_ps(self.inv_time_horizon);
+  const __m128 w_x = _mm_sub_ps(rv_x, _mm_mul_ps(inv_th, rel_x));
+  const __m128 w_y = _mm_sub_ps(rv_y, _mm_mul_ps(inv_th, rel_y));
+  const __m128 w_len_sq = _mm_add_ps(_mm_mul_ps(w_x, w_x), _mm_mul_ps(w_y, w_y));
+  const __m128 dot1 = _mm_add_ps(_mm_mul_ps(w_x, rel_x), _mm_mul_ps(w_y, rel_y));
+  const __m128 on_cutoff =
+      _mm_and_ps(_mm_cmplt_ps(dot1, zero),
+                 _mm_cmpgt_ps(_mm_mul_ps(dot1, dot1), _mm_mul_ps(radius_sq, w_len_sq)));
+  // Cutoff circle.
+  const __m128 w_len = _mm_sqrt_ps(w_len_sq);
+  const __m128 inv_w_len = _mm_div_ps(one, w_len);
+  const __m128 cut_ux = _mm_mul_ps(w_x, inv_w_len);
+  const __m128 cut_uy = _mm_mul_ps(w_y, inv_w_len);
+  const __m128 cut_s = _mm_sub_ps(_mm_mul_ps(radius, inv_th), w_len);
+  // Legs.
+  const __m128 leg = _mm_sqrt_ps(_mm_sub_ps(dist_sq, radius_sq));
+  const __m128 inv_dist_sq = _mm_div_ps(one, dist_sq);
+  const __m128 left = _mm_cmpgt_ps(_mm_sub_ps(_mm_mul_ps(rel_x, w_y), _mm_mul_ps(rel_y, w_x)),
+                                   zero);  // det(rel_pos, w) > 0
+  const __m128 left_x = _mm_sub_ps(_mm_mul_ps(rel_x, leg), _mm_mul_ps(rel_y, radius));
+  const __m128 left_y = _mm_add_ps(_mm_mul_ps(rel_x, radius), _mm_mul_ps(rel_y, leg));
+  const __m128 sign = _mm_set1_ps(-0.0F);
+  const __m128 neg_rel_x = _mm_xor_ps(rel_x, sign);
+  const __m128 right_x = _mm_add_ps(_mm_mul_ps(rel_x, leg), _mm_mul_ps(rel_y, radius));
+  const __m128 right_y = _mm_add_ps(_mm_mul_ps(neg_rel_x, radius), _mm_mul_ps(rel_y, leg));
+  const __m128 leg_dx = select(left, _mm_mul_ps(left_x, inv_dist_sq),
+                               _mm_xor_ps(_mm_mul_ps(right_x, inv_dist_sq), sign));
+  const __m128 leg_dy = select(left, _mm_mul_ps(left_y, inv_dist_sq),
+                               _mm_xor_ps(_mm_mul_ps(right_y, inv_dist_sq), sign));
+  const __m128 dot2 = _mm_add_ps(_mm_mul_ps(rv_x, leg_dx), _mm_mul_ps(rv_y, leg_dy));
+  const __m128 leg_ux = _mm_sub_ps(_mm_mul_ps(dot2, leg_dx), rv_x);
+  const __m128 leg_uy = _mm_sub_ps(_mm_mul_ps(dot2, leg_dy), rv_y);
+
+  // Overlapping: w from 1 / time step; a vanishing w separates along x by index order.
+  const __m128 inv_dt = _mm_set1_ps(self.inv_time_step);
+  const __m128 o_wx = _mm_sub_ps(rv_x, _mm_mul_ps(inv_dt, rel_x));
+  const __m128 o_wy = _mm_sub_ps(rv_y, _mm_mul_ps(inv_dt, rel_y));
+  const __m128 o_len = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(o_wx, o_wx), _mm_mul_ps(o_wy, o_wy)));
+  const __m128 o_inv = _mm_div_ps(one, o_len);
+  const __m128 o_nonzero = _mm_cmpgt_ps(o_len, zero);
+  const __m128 o_ux =
+      select(o_nonzero, _mm_mul_ps(o_wx, o_inv), select(self_first, one, _mm_xor_ps(one, sign)));
+  const __m128 o_uy = select(o_nonzero, _mm_mul_ps(o_wy, o_inv), zero);
+  const __m128 o_s = _mm_sub_ps(_mm_mul_ps(radius, inv_dt), o_len);
+
+  // Per lane: cutoff and overlap give direction (u_y, -u_x) and u = s * unit w.
+  const __m128 unit_x = select(apart, cut_ux, o_ux);
+  const __m128 unit_y = select(apart, cut_uy, o_uy);
+  const __m128 scale = select(apart, cut_s, o_s);
+  const __m128 use_leg = _mm_andnot_ps(on_cutoff, apart);
+  const __m128 dir_x = select(use_leg, leg_dx, unit_y);
+  const __m128 dir_y = select(use_leg, leg_dy, _mm_xor_ps(unit_x, sign));
+  const __m128 u_x = select(use_leg, leg_ux, _mm_mul_ps(scale, unit_x));
+  const __m128 u_y = select(use_leg, leg_uy, _mm_mul_ps(scale, unit_y));
+  const __m128 half = _mm_set1_ps(0.5F);
+  __m128 point_x = _mm_add_ps(vel_x, _mm_mul_ps(half, u_x));
+  __m128 point_y = _mm_add_ps(vel_y, _mm_mul_ps(half, u_y));
+  __m128 direction_x = dir_x;
+  __m128 direction_y = dir_y;
+  // Lines are {point.x, point.y, direction.x, direction.y}: a 4x4 transpose.
+  _MM_TRANSPOSE4_PS(point_x, point_y, direction_x, direction_y);
+  static_assert(sizeof(Line) == 4 * sizeof(float));
+  float* dst = reinterpret_cast<float*>(out);
+  _mm_storeu_ps(dst, point_x);
+  _mm_storeu_ps(dst + 4, point_y);
+  _mm_storeu_ps(dst + 8, direction_x);
+  _mm_storeu_ps(dst + 12, direction_y);
+}
+#endif
+
 }  // namespace
+
+void agent_lines(const SelfParams& self, std::uint32_t self_index,
+                 std::span<const AgentNeighbor> neighbors, const Vec2* positions,
+                 const Vec2* velocities, const float* radii, Line* out) {
+  std::size_t k = 0;
+#ifdef __SSE2__
+  for (; k + 4 <= neighbors.size(); k += 4) {
+    alignas(16) float lanes[5][4];
+    alignas(16) std::int32_t first[4];
+    for (std::size_t m = 0; m < 4; ++m) {
+      const std::uint32_t j = neighbors[k + m].index;
+      lanes[0][m] = positions[j].x;
+      lanes[1][m] = positions[j].y;
+      lanes[2][m] = velocities[j].x;
+      lanes[3][m] = velocities[j].y;
+      lanes[4][m] = radii[j];
+      first[m] = self_index < j ? -1 : 0;
+    }
+    const __m128 other[5] = {_mm_load_ps(lanes[0]), _mm_load_ps(lanes[1]), _mm_load_ps(lanes[2]),
+                             _mm_load_ps(lanes[3]), _mm_load_ps(lanes[4])};
+    const __m128 self_first =
+        _mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(first)));
+    agent_lines4(self, other, self_first, out + k);
+  }
+#endif
+  for (; k < neighbors.size(); ++k) {
+    const std::uint32_t j = neighbors[k].index;
+    out[k] = agent_line(self, positions[j], velocities[j], radii[j], self_index < j);
+  }
+}
 
 void add_obstacle_lines(const SelfParams& self, std::span<const ObstacleNeighbor> edges,
                         std::span<const ObstacleVertex> vertices, std::vector<Line>& lines) {

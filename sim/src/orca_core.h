@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "agent_tree.h"
 #include "geometry.h"
 #include "obstacle_tree.h"
 #include "pdm/sim/vector2.h"
@@ -83,6 +84,14 @@ inline Line agent_line(const SelfParams& self, Vec2 other_position, Vec2 other_v
   line.point = self.velocity + 0.5F * u;
   return line;
 }
+
+/// agent_line for each of `neighbors` (agent indices into the state arrays), into out[0..n):
+/// out[k] = agent_line(self, positions[j], velocities[j], radii[j], self_index < j) for
+/// j = neighbors[k].index, bit for bit. With SSE2 four neighbours share one pass: every lane
+/// evaluates all three cases with the scalar code's operations and keeps its own case.
+void agent_lines(const SelfParams& self, std::uint32_t self_index,
+                 std::span<const AgentNeighbor> neighbors, const Vec2* positions,
+                 const Vec2* velocities, const float* radii, Line* out);
 
 /// Appends the obstacle half-planes for `edges` (first vertex of each edge, nearest first).
 void add_obstacle_lines(const SelfParams& self, std::span<const ObstacleNeighbor> edges,

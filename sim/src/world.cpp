@@ -179,11 +179,8 @@ struct World::Impl {
     detail::add_obstacle_lines(self, s.obstacle_neighbors, obstacles.vertices(), s.lines);
     const std::size_t num_obstacle_lines = s.lines.size();
     s.lines.resize(num_obstacle_lines + list.size);
-    Line* agent_lines = s.lines.data() + num_obstacle_lines;
-    for (std::uint32_t k = 0; k < list.size; ++k) {
-      const std::uint32_t j = list.data[k].index;
-      agent_lines[k] = detail::agent_line(self, positions[j], velocities[j], radii[j], i < j);
-    }
+    detail::agent_lines(self, i, {list.data, list.size}, positions.data(), velocities.data(),
+                        radii.data(), s.lines.data() + num_obstacle_lines);
     new_velocities[i] = detail::solve_velocity(s.lines, num_obstacle_lines, a.max_speed_mps,
                                                self.pref_velocity, s.proj_lines);
   }
