@@ -205,89 +205,120 @@ __m128 select(__m128 mask, __m128 a, __m128 b) {
   return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
 }
 
-// Four neighbours' lines (agent_line's three cases per lane), written to out[0..4).
-void agent_lines4(const SelfParams& self, const __m128 other[5], __m128 self_first, Line* out) {
-  const __m128 zero = _mm_setzero_ps();
+// Four lanes of a 2-D vector.
+struct Vec4x2 {
+  __m128 x;
+  __m128 y;
+};
+
+__m128 dot4(Vec4x2 a, Vec4x2 b) {
+  return _mm_add_ps(_mm_mul_ps(a.x, b.x), _mm_mul_ps(a.y, b.y));
+}
+// rel_vel - s * rel_pos
+Vec4x2 w_vector(Vec4x2 rel_vel, __m128 s, Vec4x2 rel_pos) {
+  return {_mm_sub_ps(rel_vel.x, _mm_mul_ps(s, rel_pos.x)),
+          _mm_sub_ps(rel_vel.y, _mm_mul_ps(s, rel_pos.y))};
+}
+
+// A case whose line has direction (unit.y, -unit.x) and u = scale * unit.
+struct CircleCase {
+  Vec4x2 unit;
+  __m128 scale;
+};
+
+// Apart, nearest boundary the cutoff circle: unit w and combined_radius / tau - |w|.
+CircleCase cutoff_case(Vec4x2 w, __m128 w_length_sq, __m128 radius, __m128 inv_th) {
+  const __m128 w_length = _mm_sqrt_ps(w_length_sq);
+  const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0F), w_length);
+  return {{_mm_mul_ps(w.x, inv), _mm_mul_ps(w.y, inv)},
+          _mm_sub_ps(_mm_mul_ps(radius, inv_th), w_length)};
+}
+
+// Overlapping: unit w from 1 / time step (a vanishing w separates along x by index order).
+CircleCase overlap_case(Vec4x2 rel_pos, Vec4x2 rel_vel, __m128 radius, __m128 inv_dt,
+                        __m128 self_first) {
   const __m128 one = _mm_set1_ps(1.0F);
-  const __m128 rel_x = _mm_sub_ps(other[0], _mm_set1_ps(self.position.x));
-  const __m128 rel_y = _mm_sub_ps(other[1], _mm_set1_ps(self.position.y));
-  const __m128 vel_x = _mm_set1_ps(self.velocity.x);
-  const __m128 vel_y = _mm_set1_ps(self.velocity.y);
-  const __m128 rv_x = _mm_sub_ps(vel_x, other[2]);
-  const __m128 rv_y = _mm_sub_ps(vel_y, other[3]);
-  const __m128 dist_sq = _mm_add_ps(_mm_mul_ps(rel_x, rel_x), _mm_mul_ps(rel_y, rel_y));
+  const Vec4x2 w = w_vector(rel_vel, inv_dt, rel_pos);
+  const __m128 w_length = _mm_sqrt_ps(dot4(w, w));
+  const __m128 inv = _mm_div_ps(one, w_length);
+  const __m128 nonzero = _mm_cmpgt_ps(w_length, _mm_setzero_ps());
+  const __m128 fallback_x = select(self_first, one, _mm_set1_ps(-1.0F));
+  return {{select(nonzero, _mm_mul_ps(w.x, inv), fallback_x),
+           select(nonzero, _mm_mul_ps(w.y, inv), _mm_setzero_ps())},
+          _mm_sub_ps(_mm_mul_ps(radius, inv_dt), w_length)};
+}
+
+// Apart, nearest boundary a leg: the leg direction and u = (rel_vel . d) d - rel_vel.
+void leg_case(Vec4x2 rel_pos, Vec4x2 rel_vel, Vec4x2 w, __m128 dist_sq, __m128 radius,
+              __m128 radius_sq, Vec4x2& direction, Vec4x2& u) {
+  const __m128 sign = _mm_set1_ps(-0.0F);
+  const __m128 leg = _mm_sqrt_ps(_mm_sub_ps(dist_sq, radius_sq));
+  const __m128 inv_dist_sq = _mm_div_ps(_mm_set1_ps(1.0F), dist_sq);
+  const __m128 left = _mm_cmpgt_ps(
+      _mm_sub_ps(_mm_mul_ps(rel_pos.x, w.y), _mm_mul_ps(rel_pos.y, w.x)), _mm_setzero_ps());
+  const __m128 left_x = _mm_sub_ps(_mm_mul_ps(rel_pos.x, leg), _mm_mul_ps(rel_pos.y, radius));
+  const __m128 left_y = _mm_add_ps(_mm_mul_ps(rel_pos.x, radius), _mm_mul_ps(rel_pos.y, leg));
+  const __m128 right_x = _mm_add_ps(_mm_mul_ps(rel_pos.x, leg), _mm_mul_ps(rel_pos.y, radius));
+  const __m128 right_y =
+      _mm_add_ps(_mm_mul_ps(_mm_xor_ps(rel_pos.x, sign), radius), _mm_mul_ps(rel_pos.y, leg));
+  direction = {select(left, _mm_mul_ps(left_x, inv_dist_sq),
+                      _mm_xor_ps(_mm_mul_ps(right_x, inv_dist_sq), sign)),
+               select(left, _mm_mul_ps(left_y, inv_dist_sq),
+                      _mm_xor_ps(_mm_mul_ps(right_y, inv_dist_sq), sign))};
+  const __m128 dot2 = dot4(rel_vel, direction);
+  u = {_mm_sub_ps(_mm_mul_ps(dot2, direction.x), rel_vel.x),
+       _mm_sub_ps(_mm_mul_ps(dot2, direction.y), rel_vel.y)};
+}
+
+// Lines are {point.x, point.y, direction.x, direction.y}: a 4x4 transpose writes four.
+void store_lines(Vec4x2 point, Vec4x2 direction, Line* out) {
+  static_assert(sizeof(Line) == 4 * sizeof(float));
+  _MM_TRANSPOSE4_PS(point.x, point.y, direction.x, direction.y);
+  float* dst = reinterpret_cast<float*>(out);
+  _mm_storeu_ps(dst, point.x);
+  _mm_storeu_ps(dst + 4, point.y);
+  _mm_storeu_ps(dst + 8, direction.x);
+  _mm_storeu_ps(dst + 12, direction.y);
+}
+
+// Four neighbours' lines, written to out[0..4): every lane evaluates agent_line's three cases
+// and keeps its own. other = x, y, vx, vy and radius of the four neighbours.
+void agent_lines4(const SelfParams& self, const __m128 other[5], __m128 self_first, Line* out) {
+  const Vec4x2 velocity{_mm_set1_ps(self.velocity.x), _mm_set1_ps(self.velocity.y)};
+  const Vec4x2 rel_pos{_mm_sub_ps(other[0], _mm_set1_ps(self.position.x)),
+                       _mm_sub_ps(other[1], _mm_set1_ps(self.position.y))};
+  const Vec4x2 rel_vel{_mm_sub_ps(velocity.x, other[2]), _mm_sub_ps(velocity.y, other[3])};
+  const __m128 dist_sq = dot4(rel_pos, rel_pos);
   const __m128 radius = _mm_add_ps(_mm_set1_ps(self.radius_m), other[4]);
   const __m128 radius_sq = _mm_mul_ps(radius, radius);
   const __m128 apart = _mm_cmpgt_ps(dist_sq, radius_sq);
 
-  // Apart: w from the cutoff centre (1 / time horizon).
   const __m128 inv_th = _mm_set1_ps(self.inv_time_horizon);
-  const __m128 w_x = _mm_sub_ps(rv_x, _mm_mul_ps(inv_th, rel_x));
-  const __m128 w_y = _mm_sub_ps(rv_y, _mm_mul_ps(inv_th, rel_y));
-  const __m128 w_len_sq = _mm_add_ps(_mm_mul_ps(w_x, w_x), _mm_mul_ps(w_y, w_y));
-  const __m128 dot1 = _mm_add_ps(_mm_mul_ps(w_x, rel_x), _mm_mul_ps(w_y, rel_y));
+  const Vec4x2 w = w_vector(rel_vel, inv_th, rel_pos);
+  const __m128 w_length_sq = dot4(w, w);
+  const __m128 dot1 = dot4(w, rel_pos);
   const __m128 on_cutoff =
-      _mm_and_ps(_mm_cmplt_ps(dot1, zero),
-                 _mm_cmpgt_ps(_mm_mul_ps(dot1, dot1), _mm_mul_ps(radius_sq, w_len_sq)));
-  // Cutoff circle.
-  const __m128 w_len = _mm_sqrt_ps(w_len_sq);
-  const __m128 inv_w_len = _mm_div_ps(one, w_len);
-  const __m128 cut_ux = _mm_mul_ps(w_x, inv_w_len);
-  const __m128 cut_uy = _mm_mul_ps(w_y, inv_w_len);
-  const __m128 cut_s = _mm_sub_ps(_mm_mul_ps(radius, inv_th), w_len);
-  // Legs.
-  const __m128 leg = _mm_sqrt_ps(_mm_sub_ps(dist_sq, radius_sq));
-  const __m128 inv_dist_sq = _mm_div_ps(one, dist_sq);
-  const __m128 left = _mm_cmpgt_ps(_mm_sub_ps(_mm_mul_ps(rel_x, w_y), _mm_mul_ps(rel_y, w_x)),
-                                   zero);  // det(rel_pos, w) > 0
-  const __m128 left_x = _mm_sub_ps(_mm_mul_ps(rel_x, leg), _mm_mul_ps(rel_y, radius));
-  const __m128 left_y = _mm_add_ps(_mm_mul_ps(rel_x, radius), _mm_mul_ps(rel_y, leg));
-  const __m128 sign = _mm_set1_ps(-0.0F);
-  const __m128 neg_rel_x = _mm_xor_ps(rel_x, sign);
-  const __m128 right_x = _mm_add_ps(_mm_mul_ps(rel_x, leg), _mm_mul_ps(rel_y, radius));
-  const __m128 right_y = _mm_add_ps(_mm_mul_ps(neg_rel_x, radius), _mm_mul_ps(rel_y, leg));
-  const __m128 leg_dx = select(left, _mm_mul_ps(left_x, inv_dist_sq),
-                               _mm_xor_ps(_mm_mul_ps(right_x, inv_dist_sq), sign));
-  const __m128 leg_dy = select(left, _mm_mul_ps(left_y, inv_dist_sq),
-                               _mm_xor_ps(_mm_mul_ps(right_y, inv_dist_sq), sign));
-  const __m128 dot2 = _mm_add_ps(_mm_mul_ps(rv_x, leg_dx), _mm_mul_ps(rv_y, leg_dy));
-  const __m128 leg_ux = _mm_sub_ps(_mm_mul_ps(dot2, leg_dx), rv_x);
-  const __m128 leg_uy = _mm_sub_ps(_mm_mul_ps(dot2, leg_dy), rv_y);
+      _mm_and_ps(_mm_cmplt_ps(dot1, _mm_setzero_ps()),
+                 _mm_cmpgt_ps(_mm_mul_ps(dot1, dot1), _mm_mul_ps(radius_sq, w_length_sq)));
+  const CircleCase cutoff = cutoff_case(w, w_length_sq, radius, inv_th);
+  const CircleCase overlap =
+      overlap_case(rel_pos, rel_vel, radius, _mm_set1_ps(self.inv_time_step), self_first);
+  Vec4x2 leg_direction;
+  Vec4x2 leg_u;
+  leg_case(rel_pos, rel_vel, w, dist_sq, radius, radius_sq, leg_direction, leg_u);
 
-  // Overlapping: w from 1 / time step; a vanishing w separates along x by index order.
-  const __m128 inv_dt = _mm_set1_ps(self.inv_time_step);
-  const __m128 o_wx = _mm_sub_ps(rv_x, _mm_mul_ps(inv_dt, rel_x));
-  const __m128 o_wy = _mm_sub_ps(rv_y, _mm_mul_ps(inv_dt, rel_y));
-  const __m128 o_len = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(o_wx, o_wx), _mm_mul_ps(o_wy, o_wy)));
-  const __m128 o_inv = _mm_div_ps(one, o_len);
-  const __m128 o_nonzero = _mm_cmpgt_ps(o_len, zero);
-  const __m128 o_ux =
-      select(o_nonzero, _mm_mul_ps(o_wx, o_inv), select(self_first, one, _mm_xor_ps(one, sign)));
-  const __m128 o_uy = select(o_nonzero, _mm_mul_ps(o_wy, o_inv), zero);
-  const __m128 o_s = _mm_sub_ps(_mm_mul_ps(radius, inv_dt), o_len);
-
-  // Per lane: cutoff and overlap give direction (u_y, -u_x) and u = s * unit w.
-  const __m128 unit_x = select(apart, cut_ux, o_ux);
-  const __m128 unit_y = select(apart, cut_uy, o_uy);
-  const __m128 scale = select(apart, cut_s, o_s);
+  const Vec4x2 unit{select(apart, cutoff.unit.x, overlap.unit.x),
+                    select(apart, cutoff.unit.y, overlap.unit.y)};
+  const __m128 scale = select(apart, cutoff.scale, overlap.scale);
   const __m128 use_leg = _mm_andnot_ps(on_cutoff, apart);
-  const __m128 dir_x = select(use_leg, leg_dx, unit_y);
-  const __m128 dir_y = select(use_leg, leg_dy, _mm_xor_ps(unit_x, sign));
-  const __m128 u_x = select(use_leg, leg_ux, _mm_mul_ps(scale, unit_x));
-  const __m128 u_y = select(use_leg, leg_uy, _mm_mul_ps(scale, unit_y));
+  const Vec4x2 direction{select(use_leg, leg_direction.x, unit.y),
+                         select(use_leg, leg_direction.y, _mm_xor_ps(unit.x, _mm_set1_ps(-0.0F)))};
+  const Vec4x2 u{select(use_leg, leg_u.x, _mm_mul_ps(scale, unit.x)),
+                 select(use_leg, leg_u.y, _mm_mul_ps(scale, unit.y))};
   const __m128 half = _mm_set1_ps(0.5F);
-  __m128 point_x = _mm_add_ps(vel_x, _mm_mul_ps(half, u_x));
-  __m128 point_y = _mm_add_ps(vel_y, _mm_mul_ps(half, u_y));
-  __m128 direction_x = dir_x;
-  __m128 direction_y = dir_y;
-  // Lines are {point.x, point.y, direction.x, direction.y}: a 4x4 transpose.
-  _MM_TRANSPOSE4_PS(point_x, point_y, direction_x, direction_y);
-  static_assert(sizeof(Line) == 4 * sizeof(float));
-  float* dst = reinterpret_cast<float*>(out);
-  _mm_storeu_ps(dst, point_x);
-  _mm_storeu_ps(dst + 4, point_y);
-  _mm_storeu_ps(dst + 8, direction_x);
-  _mm_storeu_ps(dst + 12, direction_y);
+  const Vec4x2 point{_mm_add_ps(velocity.x, _mm_mul_ps(half, u.x)),
+                     _mm_add_ps(velocity.y, _mm_mul_ps(half, u.y))};
+  store_lines(point, direction, out);
 }
 #endif
 
