@@ -198,8 +198,9 @@ struct World::Impl {
     positions[i] += velocities[i] * dt;
   }
 
-  // One parallel region: all new velocities from the frozen state, a barrier (end of the first
-  // loop), then, when `move` is set, everyone moves. Each iteration writes only its own agent.
+  // One parallel region: the agent tree (one thread plus tasks), a barrier, all new velocities
+  // from the frozen state, a barrier (end of that loop), then, when `move` is set, everyone
+  // moves. Each iteration writes only its own agent.
   void run(bool move) {
     prepare();
     agent_tree.prepare(positions.size());
