@@ -77,32 +77,79 @@ void for_each_data_line(std::string_view text, Fn&& fn) {
   }
 }
 
+// Where the fields of a whitespace-separated format sit (0-based columns).
+struct ColumnLayout {
+  std::size_t min_columns, max_columns, frame, id, x, y;
+  const char* expected;
+};
+
+ColumnLayout column_layout(TrackFormat format) {
+  switch (format) {
+    case TrackFormat::eth:  // obsmat: frame id x z y vx vz vy
+      return {8, 8, 0, 1, 2, 4, "8 columns (frame id x z y vx vz vy, ETH obsmat)"};
+    case TrackFormat::petrack:  // id frame x y z, then optional numeric extras
+      return {4, 12, 1, 0, 2, 3, "4 to 12 columns (id frame x y [z ...], PeTrack)"};
+    default:
+      return {4, 4, 0, 1, 2, 3, "4 columns (frame id x y)"};
+  }
+}
+
 std::vector<RawRow> parse_whitespace_rows(std::string_view text, std::string_view source,
                                           TrackFormat format) {
-  const std::size_t columns = format == TrackFormat::eth ? 8 : 4;
-  // obsmat: frame id x z y vx vz vy; xy4: frame id x y.
-  const std::size_t y_column = format == TrackFormat::eth ? 4 : 3;
-  const char* expected = format == TrackFormat::eth
-                             ? "8 columns (frame id x z y vx vz vy, ETH obsmat)"
-                             : "4 columns (frame id x y)";
+  const ColumnLayout layout = column_layout(format);
   std::vector<RawRow> rows;
   for_each_data_line(text, [&](const std::vector<std::string_view>& fields, long line) {
-    if (fields.size() != columns)
+    if (fields.size() < layout.min_columns || fields.size() > layout.max_columns)
       throw InputError(std::string(source), line, "",
-                       "expected " + std::string(expected) + ", got " +
+                       "expected " + std::string(layout.expected) + ", got " +
                            std::to_string(fields.size()) + " columns");
     RawRow row;
     row.line = line;
-    row.frame = integer_field(fields[0], source, line, "frame");
+    row.frame = integer_field(fields[layout.frame], source, line, "frame");
     check_frame(row.frame, source, line);
-    row.id = integer_field(fields[1], source, line, "id");
-    row.x_m = number_field(fields[2], source, line, "x");
-    row.y_m = number_field(fields[y_column], source, line, "y");
+    row.id = integer_field(fields[layout.id], source, line, "id");
+    row.x_m = number_field(fields[layout.x], source, line, "x");
+    row.y_m = number_field(fields[layout.y], source, line, "y");
     for (std::size_t c = 0; c < fields.size(); ++c)
       (void)number_field(fields[c], source, line, "column " + std::to_string(c + 1));
     rows.push_back(row);
   });
   return rows;
+}
+
+// The body of a comment line, lower-cased ("# id frame x/cm" -> "id frame x/cm"), or nothing.
+std::optional<std::string> comment_body(std::string_view row) {
+  if (row.empty() || row.front() != '#') return std::nullopt;
+  return lower(trim(row.substr(1)));
+}
+
+bool is_petrack_header(const std::string& body) {
+  return body.rfind("id frame", 0) == 0 || body.find("petrack") != std::string::npos;
+}
+
+struct DeclaredUnit {
+  LengthUnit unit;
+  long line;
+};
+
+// The unit a PeTrack column header declares ("# id frame x/cm y/cm z/cm"), if any.
+std::optional<DeclaredUnit> petrack_declared_unit(std::string_view text) {
+  std::optional<DeclaredUnit> found;
+  long line = 0;
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  for (std::string_view rest = text; !rest.empty() && !found;) {
+    const std::size_t end = std::min(rest.find('\n'), rest.size());
+    const std::string_view row = trim(rest.substr(0, end));
+    rest.remove_prefix(std::min(end + 1, rest.size()));
+    ++line;
+    const auto body = comment_body(row);
+    if (!body || body->rfind("id frame", 0) != 0) continue;
+    const std::size_t slash = body->find("x/");
+    if (slash == std::string::npos) continue;
+    const std::string token = body->substr(slash + 2, body->find(' ', slash) - slash - 2);
+    if (token == "m" || token == "cm" || token == "mm") found = {parse_length_unit(token), line};
+  }
+  return found;
 }
 
 std::optional<std::size_t> find_column(const CsvTable& table, const ImportOptions& options,
@@ -195,8 +242,74 @@ double median(std::vector<double> values) {
   return *mid;
 }
 
+double metres_per(LengthUnit unit) {
+  switch (unit) {
+    case LengthUnit::cm:
+      return 0.01;
+    case LengthUnit::mm:
+      return 0.001;
+    case LengthUnit::m:
+      break;
+  }
+  return 1.0;
+}
+
+// The unit of the file's positions: --units, else a PeTrack header's, else metres.
+LengthUnit resolve_unit(std::string_view text, std::string_view source, TrackFormat format,
+                        const ImportOptions& options) {
+  if (format != TrackFormat::petrack) return options.units.value_or(LengthUnit::m);
+  const auto declared = petrack_declared_unit(text);
+  if (declared && options.units && *options.units != declared->unit)
+    throw InputError(std::string(source), declared->line, "header",
+                     "declares positions in " + std::string(length_unit_name(declared->unit)) +
+                         " but --units " + std::string(length_unit_name(*options.units)) +
+                         " was given (drop --units or correct it)");
+  if (options.units) return *options.units;
+  return declared ? declared->unit : LengthUnit::m;
+}
+
+// Pixels through the homography (when given), then the length unit to metres.
+void convert_to_metres(std::vector<RawRow>& rows, std::string_view source, LengthUnit unit,
+                       const std::optional<Homography>& homography) {
+  const double scale = metres_per(unit);
+  for (RawRow& row : rows) {
+    if (homography) {
+      const auto world = homography->apply(row.x_m, row.y_m);
+      if (!world)
+        throw InputError(std::string(source), row.line, "x,y",
+                         "pixel (" + format_double(row.x_m) + ", " + format_double(row.y_m) +
+                             ") maps to infinity under the homography (third component 0; "
+                             "wrong matrix or a transposed one?)");
+      row.x_m = (*world)[0];
+      row.y_m = (*world)[1];
+    }
+    row.x_m *= scale;
+    row.y_m *= scale;
+  }
+}
+
+// cm read as m makes people walk at ~130 m/s: report it with the likely fix instead of using it.
+void check_median_speed(const std::vector<double>& speeds, std::string_view source, LengthUnit unit,
+                        const ImportOptions& options) {
+  if (speeds.empty()) return;
+  const double speed = median(speeds);
+  const double limit = options.max_median_speed_mps;
+  if (!(speed > limit)) return;
+  std::string hint;
+  if (unit == LengthUnit::m && speed / 100 <= limit)
+    hint = "positions in cm read as metres? pass --units cm";
+  else if (unit != LengthUnit::mm && speed * 0.001 / metres_per(unit) <= limit)
+    hint = "positions in mm read as " + std::string(length_unit_name(unit)) + "? pass --units mm";
+  else
+    hint = "wrong --units?";
+  throw InputError(std::string(source), 0, "x,y",
+                   "median walking speed " + format_fixed(speed, 1) + " m/s over " +
+                       std::to_string(speeds.size()) + " steps is above " + format_fixed(limit, 1) +
+                       " m/s: " + hint + " (or pixels without --homography, or a wrong --fps)");
+}
+
 TrackSet build_tracks(std::vector<RawRow> rows, std::string_view source, TrackFormat format,
-                      const ImportOptions& options) {
+                      LengthUnit unit, const ImportOptions& options) {
   if (rows.empty()) throw InputError(std::string(source), 0, "", "no trajectory rows found");
   std::stable_sort(rows.begin(), rows.end(), [](const RawRow& a, const RawRow& b) {
     return a.id != b.id ? a.id < b.id : a.frame < b.frame;
@@ -278,8 +391,13 @@ TrackSet build_tracks(std::vector<RawRow> rows, std::string_view source, TrackFo
     }
   }
 
-  // Tracks, with the plausibility check on consecutive annotations.
-  std::vector<double> increments;
+  // Tracks, then the plausibility checks on consecutive annotations: the median speed (units,
+  // time base) before single jumps (tracking errors).
+  struct Step {
+    double dist_m, dt_s;
+    std::size_t row;
+  };
+  std::vector<Step> steps;
   for (std::size_t r = 0; r < unique.size(); ++r) {
     const RawRow& row = unique[r];
     if (set.tracks.empty() || set.tracks.back().id != row.id) set.tracks.push_back({row.id, {}});
@@ -287,26 +405,112 @@ TrackSet build_tracks(std::vector<RawRow> rows, std::string_view source, TrackFo
     const std::size_t f = frame_index(row.frame);
     if (!track.points.empty()) {
       const TrackPoint& prev = track.points.back();
-      const double dt = set.times_s[f] - set.times_s[prev.frame_index];
-      const double dist = std::hypot(row.x_m - prev.x_m, row.y_m - prev.y_m);
-      if (dist > options.max_plausible_speed_mps * dt)
-        throw InputError(
-            std::string(source), row.line, "x,y",
-            "pedestrian " + std::to_string(row.id) + " moves " + format_fixed(dist, 2) + " m in " +
-                format_fixed(dt, 3) + " s since line " + std::to_string(unique[r - 1].line) +
-                "; expected at most " + format_fixed(options.max_plausible_speed_mps, 1) +
-                " m/s (tracking error or wrong time base?)");
-      increments.push_back(dt);
+      steps.push_back({std::hypot(row.x_m - prev.x_m, row.y_m - prev.y_m),
+                       set.times_s[f] - set.times_s[prev.frame_index], r});
     }
     track.points.push_back({f, row.x_m, row.y_m});
   }
-  set.nominal_dt_s = increments.empty() ? options.dt_s : median(increments);
+  std::vector<double> increments, speeds;
+  for (const Step& step : steps) {
+    increments.push_back(step.dt_s);
+    speeds.push_back(step.dist_m / step.dt_s);
+  }
+  check_median_speed(speeds, source, unit, options);
+  for (const Step& step : steps)
+    if (step.dist_m > options.max_plausible_speed_mps * step.dt_s) {
+      const RawRow& row = unique[step.row];
+      throw InputError(std::string(source), row.line, "x,y",
+                       "pedestrian " + std::to_string(row.id) + " moves " +
+                           format_fixed(step.dist_m, 2) + " m in " + format_fixed(step.dt_s, 3) +
+                           " s since line " + std::to_string(unique[step.row - 1].line) +
+                           "; expected at most " +
+                           format_fixed(options.max_plausible_speed_mps, 1) +
+                           " m/s (tracking error or wrong time base?)");
+    }
+  const bool dt_usable = std::isfinite(options.dt_s) && options.dt_s > 0;
+  set.nominal_dt_s = !increments.empty() ? median(increments) : dt_usable ? options.dt_s : 0.0;
   return set;
+}
+
+std::string indexed(std::string_view name, std::size_t k) {
+  std::string out(name);
+  out += '[';
+  out += std::to_string(k);
+  out += ']';
+  return out;
+}
+
+void validate_frames(const TrackSet& tracks, const std::string& source) {
+  if (tracks.frames.size() != tracks.times_s.size())
+    throw InputError(source, 0, "times_s",
+                     "expected one time per frame (" + std::to_string(tracks.frames.size()) +
+                         " frames), got " + std::to_string(tracks.times_s.size()) + " times");
+  for (std::size_t k = 0; k < tracks.times_s.size(); ++k) {
+    if (!std::isfinite(tracks.times_s[k]))
+      throw InputError(source, 0, indexed("times_s", k),
+                       "expected a finite time, got " + format_double(tracks.times_s[k]));
+    if (k == 0) continue;
+    if (!(tracks.times_s[k] > tracks.times_s[k - 1]))
+      throw InputError(source, 0, indexed("times_s", k),
+                       "expected times strictly increasing, got " +
+                           format_double(tracks.times_s[k]) + " after " +
+                           format_double(tracks.times_s[k - 1]));
+    if (!(tracks.frames[k] > tracks.frames[k - 1]))
+      throw InputError(source, 0, indexed("frames", k),
+                       "expected frame numbers strictly ascending, got " +
+                           std::to_string(tracks.frames[k]) + " after " +
+                           std::to_string(tracks.frames[k - 1]));
+  }
+  if (!(std::isfinite(tracks.nominal_dt_s) && tracks.nominal_dt_s >= 0))
+    throw InputError(source, 0, "nominal_dt_s",
+                     "expected a finite step >= 0 s, got " + format_double(tracks.nominal_dt_s));
+}
+
+void validate_points(const Track& track, std::size_t t, std::size_t frame_count,
+                     const std::string& source) {
+  const std::string where =
+      "tracks[" + std::to_string(t) + "] (id " + std::to_string(track.id) + ")";
+  if (track.points.empty()) throw InputError(source, 0, where, "expected at least one point");
+  for (std::size_t k = 0; k < track.points.size(); ++k) {
+    const TrackPoint& p = track.points[k];
+    const std::string field = where + ".points[" + std::to_string(k) + "]";
+    if (p.frame_index >= frame_count)
+      throw InputError(source, 0, field + ".frame_index",
+                       "expected an index below the " + std::to_string(frame_count) +
+                           " frames, got " + std::to_string(p.frame_index));
+    if (k > 0 && !(p.frame_index > track.points[k - 1].frame_index))
+      throw InputError(source, 0, field + ".frame_index",
+                       "expected points sorted by frame, one per frame, got " +
+                           std::to_string(p.frame_index) + " after " +
+                           std::to_string(track.points[k - 1].frame_index));
+    if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m))
+      throw InputError(source, 0, field,
+                       "expected a finite position, got (" + format_double(p.x_m) + ", " +
+                           format_double(p.y_m) + ")");
+  }
 }
 
 }  // namespace
 
+void validate_tracks(const TrackSet& tracks) {
+  const std::string source = tracks.source.empty() ? "TrackSet" : tracks.source;
+  validate_frames(tracks, source);
+  for (std::size_t t = 0; t < tracks.tracks.size(); ++t) {
+    const Track& track = tracks.tracks[t];
+    if (t > 0 && track.id == tracks.tracks[t - 1].id)
+      throw InputError(source, 0, "tracks[" + std::to_string(t) + "]",
+                       "expected unique ids, got id " + std::to_string(track.id) +
+                           " twice (tracks[" + std::to_string(t - 1) + "] too)");
+    if (t > 0 && track.id < tracks.tracks[t - 1].id)
+      throw InputError(source, 0, "tracks[" + std::to_string(t) + "]",
+                       "expected tracks sorted by id, got id " + std::to_string(track.id) +
+                           " after " + std::to_string(tracks.tracks[t - 1].id));
+    validate_points(track, t, tracks.frames.size(), source);
+  }
+}
+
 TrackSet subsample_tracks(const TrackSet& tracks, double min_step_s) {
+  validate_tracks(tracks);
   // A small tolerance so that 12 frames of 1/30 s written as floats count as 0.4 s.
   const double threshold = min_step_s * (1.0 - 1e-3);
   std::vector<std::int64_t> new_index(tracks.frames.size(), -1);
@@ -345,7 +549,9 @@ TrackFormat parse_track_format(std::string_view name) {
   if (name == "eth") return TrackFormat::eth;
   if (name == "xy4") return TrackFormat::xy4;
   if (name == "csv") return TrackFormat::csv;
-  throw InputError("--format: expected auto, eth, xy4 or csv, got '" + std::string(name) + "'");
+  if (name == "petrack") return TrackFormat::petrack;
+  throw InputError("--format: expected auto, eth, xy4, csv or petrack, got '" + std::string(name) +
+                   "'");
 }
 
 std::string_view track_format_name(TrackFormat format) {
@@ -358,8 +564,29 @@ std::string_view track_format_name(TrackFormat format) {
       return "xy4";
     case TrackFormat::csv:
       return "csv";
+    case TrackFormat::petrack:
+      return "petrack";
   }
   return "auto";
+}
+
+LengthUnit parse_length_unit(std::string_view name) {
+  if (name == "m") return LengthUnit::m;
+  if (name == "cm") return LengthUnit::cm;
+  if (name == "mm") return LengthUnit::mm;
+  throw InputError("--units: expected m, cm or mm, got '" + std::string(name) + "'");
+}
+
+std::string_view length_unit_name(LengthUnit unit) {
+  switch (unit) {
+    case LengthUnit::cm:
+      return "cm";
+    case LengthUnit::mm:
+      return "mm";
+    case LengthUnit::m:
+      break;
+  }
+  return "m";
 }
 
 TrackFormat detect_track_format(std::string_view text, std::string_view source) {
@@ -376,6 +603,8 @@ TrackFormat detect_track_format(std::string_view text, std::string_view source) 
     ++line;
     const std::string_view row = trim(text.substr(pos, end - pos));
     pos = end + 1;
+    if (const auto body = comment_body(row); body && is_petrack_header(*body))
+      return TrackFormat::petrack;
     if (row.empty() || row.front() == '#') continue;
     first_line = line;
     if (row.find(',') != std::string_view::npos) {
@@ -396,19 +625,29 @@ TrackFormat detect_track_format(std::string_view text, std::string_view source) 
   throw InputError(std::string(source), first_line, "",
                    numeric ? "cannot detect the format from " + std::to_string(columns) +
                                  " numeric columns (expected 8 for ETH obsmat, 4 for frame id x "
-                                 "y, or a CSV header); pass --format"
+                                 "y, a CSV header, or a PeTrack '# id frame x y z' header); pass "
+                                 "--format"
                            : "cannot detect the format (not CSV and not numeric columns); pass "
                              "--format");
 }
 
 TrackSet parse_tracks(std::string_view text, std::string_view source,
                       const ImportOptions& options) {
+  if (options.fps && !(std::isfinite(*options.fps) && *options.fps > 0))
+    throw InputError("--fps: expected a frame rate > 0 frames/s, got " +
+                     format_double(*options.fps));
   TrackFormat format = options.format;
   if (format == TrackFormat::automatic) format = detect_track_format(text, source);
+  if (format == TrackFormat::petrack && !options.fps)
+    throw InputError(std::string(source), 0, "",
+                     "PeTrack frame numbers carry no time base: pass the recording's frame rate "
+                     "with --fps (e.g. --fps 16)");
+  const LengthUnit unit = resolve_unit(text, source, format, options);
   std::vector<RawRow> rows = format == TrackFormat::csv
                                  ? parse_csv_rows(text, source, options)
                                  : parse_whitespace_rows(text, source, format);
-  return build_tracks(std::move(rows), source, format, options);
+  convert_to_metres(rows, source, unit, options.homography);
+  return build_tracks(std::move(rows), source, format, unit, options);
 }
 
 TrackSet read_tracks(const std::filesystem::path& path, const ImportOptions& options) {
