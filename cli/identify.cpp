@@ -1,5 +1,6 @@
 // `pdm identify`: per-pedestrian motion parameters and dominance from observed trajectories
-// (ETH obsmat, frame-id-x-y text, CSV). docs/identify.md describes the method and the outputs.
+// (ETH obsmat, frame-id-x-y text, CSV, PeTrack; metres, cm, mm or pixels with a homography).
+// docs/identify.md describes the method and the outputs.
 #include <cstdio>
 #include <memory>
 
@@ -15,6 +16,8 @@ void register_identify(CLI::App& app) {
     identify::IdentifyRunOptions run;
     std::string format = "auto";
     double fps = 0;
+    std::string units;
+    std::string homography;
     std::vector<std::string> columns;
     bool quiet = false;
   };
@@ -22,15 +25,23 @@ void register_identify(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "identify",
       "estimate each pedestrian's five motion parameters and dominance from trajectories");
-  cmd->add_option("TRAJECTORIES", o->run.input, "obsmat.txt, frame-id-x-y text or CSV")
+  cmd->add_option("TRAJECTORIES", o->run.input,
+                  "obsmat.txt, frame-id-x-y text, CSV or PeTrack id-frame-x-y-z text")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--out", o->run.out_dir, "output folder")->required();
-  cmd->add_option("--format", o->format, "auto|eth|xy4|csv")
+  cmd->add_option("--format", o->format, "auto|eth|xy4|csv|petrack")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "eth", "xy4", "csv"}));
-  cmd->add_option("--fps", o->fps,
-                  "frame-number rate (frames/s); ETH default 15 (seq_eth); xy4/csv: t = frame/fps");
+      ->check(CLI::IsMember({"auto", "eth", "xy4", "csv", "petrack"}));
+  auto* fps = cmd->add_option("--fps", o->fps,
+                              "frame-number rate (frames/s); ETH default 15 (seq_eth); petrack: "
+                              "required; xy4/csv: t = frame/fps");
+  cmd->add_option("--units", o->units,
+                  "m|cm|mm: unit of the positions (default m; petrack: its x/cm header)")
+      ->check(CLI::IsMember({"m", "cm", "mm"}));
+  cmd->add_option("--homography", o->homography,
+                  "H.txt (3 rows of 3): positions are pixels, world = H [x y 1]^T (ETH/UCY)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--dt", o->run.import.dt_s,
                   "seconds between consecutive annotations (xy4/csv without --fps or time column)")
       ->capture_default_str();
@@ -58,9 +69,11 @@ void register_identify(CLI::App& app) {
   cmd->add_flag("--orca-kinematics", o->run.estimator.orca_kinematics,
                 "EAKF members also move with ORCA among neighbours (first version; worse speed)");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
-  cmd->callback([o] {
+  cmd->callback([o, fps] {
     o->run.import.format = identify::parse_track_format(o->format);
-    if (o->fps > 0) o->run.import.fps = o->fps;
+    if (fps->count() > 0) o->run.import.fps = o->fps;
+    if (!o->units.empty()) o->run.import.units = identify::parse_length_unit(o->units);
+    if (!o->homography.empty()) o->run.import.homography = identify::read_homography(o->homography);
     for (const auto& c : o->columns) {
       const auto eq = c.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == c.size())

@@ -83,7 +83,8 @@ Homography parse_homography(std::string_view text, std::string_view source) {
     const auto fields = row_fields(row, buffer);
     if (fields.size() != 3)
       throw InputError(file, line, "row " + std::to_string(rows + 1),
-                       expected + ", got " + std::to_string(fields.size()) + " numbers");
+                       expected + ", got " + std::to_string(fields.size()) +
+                           (fields.size() == 1 ? " number" : " numbers"));
     for (std::size_t c = 0; c < 3; ++c) {
       const auto value = parse_double(fields[c]);
       if (!value || !std::isfinite(*value))
