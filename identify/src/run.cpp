@@ -14,13 +14,11 @@
 #include "pdm/common/sha256.h"
 #include "pdm/common/text.h"
 #include "pdm/common/version.h"
+#include "pdm/identify/tracker.h"
 #include "pdm/regression/model.h"
 
 namespace pdm::identify {
 namespace {
-
-// The annotation interval the estimator's noise levels and likelihood were tuned for (ETH/BIWI).
-constexpr double kAnnotationStepS = 0.4;
 
 std::string f6(double v) {
   return format_double(std::round(v * 1e6) / 1e6);
@@ -164,20 +162,19 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
   ensure_writable_directory(options.out_dir);
   const std::string text = read_file(options.input);
   const TrackSet parsed = parse_tracks(text, options.input.string(), options.import);
-  // The filter is tuned for 0.4 s annotations; denser input is thinned to that rate.
-  const TrackSet tracks = subsample_tracks(parsed, kAnnotationStepS);
-  const bool thinned = tracks.frames.size() < parsed.frames.size();
   const regression::Model model = regression::load_model(options.model);
   IdentifyRunReport report;
-  report.tracks = tracks.tracks.size();
-  report.frames = tracks.frames.size();
   {
     Progress::set_quiet(!options.progress);
-    Progress progress("identify", static_cast<long>(tracks.frames.size()));
+    Progress progress("identify", static_cast<long>(parsed.frames.size()));
     progress.set_unit_name("frames");
-    report.result = identify_tracks(tracks, model, options.estimator, &progress);
+    // The Tracker thins denser input to kAnnotationStepS, the step the filter is tuned for.
+    report.result = identify_tracks(parsed, model, options.estimator, &progress);
     progress.finish();
   }
+  report.tracks = report.result.pedestrians.size();
+  report.frames = report.result.timing.frames;
+  const bool thinned = report.frames < parsed.frames.size();
   const auto& s = options.estimator;
   std::ostringstream prov;
   prov << "# pdmkit identify format_version=" << kFormatVersion << " tool=pdm " << version() << '\n'
@@ -193,8 +190,8 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
     report.files.push_back(path);
   };
   write("pedestrians.csv", pedestrians_csv(report.result, prov.str()));
-  write("frames.csv", frames_csv(report.result, tracks, prov.str()));
-  write("tracks.png", tracks_png(report.result, tracks));
+  write("frames.csv", frames_csv(report.result, parsed, prov.str()));
+  write("tracks.png", tracks_png(report.result, parsed));
   write("timing.csv", timing_csv(report.result.timing, options.input.filename().string()));
 
   std::ostringstream out;
@@ -205,8 +202,8 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
       << track_format_name(options.import.format == TrackFormat::automatic
                                ? detect_track_format(text, options.input.string())
                                : options.import.format)
-      << " input, dt " << format_fixed(tracks.nominal_dt_s, 3) << " s), model " << model.name
-      << ", seed " << s.seed << "\n";
+      << " input, dt " << format_fixed(thinned ? kAnnotationStepS : parsed.nominal_dt_s, 3)
+      << " s), model " << model.name << ", seed " << s.seed << "\n";
   if (thinned)
     out << "  input thinned from " << parsed.frames.size() << " frames (dt "
         << format_fixed(parsed.nominal_dt_s, 3) << " s) to one frame per "

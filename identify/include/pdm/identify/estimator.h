@@ -138,8 +138,11 @@ struct IdentifyResult {
   IdentifyTiming timing;
 };
 
-/// Runs the estimator over all tracks. Deterministic for given inputs and settings.seed,
-/// independent of settings.threads. Throws InputError for invalid settings.
+/// Runs the estimator over all tracks: a loop over a Tracker (tracker.h) fed frame by frame, so
+/// input denser than kAnnotationStepS is thinned to it; FrameDominance::frame_index indexes
+/// tracks.frames. Deterministic for given inputs and settings.seed, independent of
+/// settings.threads. Throws InputError for invalid settings or a malformed TrackSet (frame index
+/// out of range, times not increasing, non-finite positions, an id twice in a frame).
 IdentifyResult identify_tracks(const TrackSet& tracks, const regression::Model& model,
                                const EstimatorSettings& settings, Progress* progress = nullptr);
 
