@@ -10,7 +10,9 @@
 
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
+#include "pdm/identify/estimator.h"
 #include "pdm/identify/homography.h"
+#include "pdm/regression/model.h"
 #include "testing.h"
 
 namespace pdm::identify {
@@ -430,6 +432,15 @@ TEST(Tracks, ValidatorRejectsEachHostileHandBuiltTrackSet) {
   EXPECT_EQ(error_of([&] { validate_tracks(unnamed); }),
             "TrackSet: tracks[1] (id 7).points[0].frame_index: expected an index below the 3 "
             "frames, got 99");
+}
+
+TEST(Tracks, IdentifyTracksRejectsAFrameIndexPastTheEnd) {
+  TrackSet set = hand_built();
+  set.tracks[1].points[0].frame_index = 1000;
+  const regression::Model model = regression::load_model("paper");
+  EXPECT_EQ(error_of([&] { identify_tracks(set, model, EstimatorSettings{}); }),
+            "hand-built: tracks[1] (id 7).points[0].frame_index: expected an index below the 3 "
+            "frames, got 1000");
 }
 
 TEST(Tracks, EveryParsedTrackSetPassesTheValidator) {
