@@ -451,6 +451,47 @@ TEST(Tracks, EveryParsedTrackSetPassesTheValidator) {
   EXPECT_NO_THROW(validate_tracks(parse_tracks("20 1 2 0\n0 1 0 0\n10 1 1 0\n", "x", {})));
 }
 
+TEST(Tracks, SharedEthHomographyImportsItsPixelsBackToObsmat) {
+  const auto shared = testing::shared_dir();
+  ASSERT_TRUE(shared) << "needs ../shared/data/trajectories/eth/";
+  const auto dir = *shared / "data/trajectories/eth";
+  const Homography h = read_homography(dir / "H.txt");
+  const TrackSet world = read_tracks(dir / "obsmat.txt", {});
+  // The annotations were made in pixels: H^-1 gives whole pixels inside the 640 x 480 image.
+  const Homography to_pixels = h.inverse();
+  std::string pixels;
+  for (const Track& track : world.tracks)
+    for (const TrackPoint& p : track.points) {
+      const auto px = to_pixels.apply(p.x_m, p.y_m);
+      ASSERT_TRUE(px);
+      for (double v : *px) {
+        EXPECT_NEAR(v, std::round(v), 1e-4);
+        EXPECT_GE(v, 0.0);
+        EXPECT_LT(v, 640.0);
+      }
+      pixels += std::to_string(world.frames[p.frame_index]) + " " + std::to_string(track.id) + " " +
+                format_fixed(std::round((*px)[0]), 0) + " " +
+                format_fixed(std::round((*px)[1]), 0) + "\n";
+    }
+  // Those whole pixels, imported as frame-id-u-v text through H.txt, give obsmat's metres back:
+  // rounding moved each pixel by < 1e-4 px, a few micrometres on the ground.
+  ImportOptions options;
+  options.format = TrackFormat::xy4;
+  options.fps = 15;
+  options.homography = h;
+  const TrackSet imported = parse_tracks(pixels, "pixels.txt", options);
+  ASSERT_EQ(imported.point_count(), world.point_count());
+  ASSERT_EQ(imported.times_s, world.times_s);
+  double worst = 0;
+  for (std::size_t t = 0; t < world.tracks.size(); ++t)
+    for (std::size_t k = 0; k < world.tracks[t].points.size(); ++k) {
+      const TrackPoint& a = world.tracks[t].points[k];
+      const TrackPoint& b = imported.tracks[t].points[k];
+      worst = std::max(worst, std::hypot(a.x_m - b.x_m, a.y_m - b.y_m));
+    }
+  EXPECT_LT(worst, 1e-3);
+}
+
 TEST(Tracks, SharedEthSequenceMatchesItsReadme) {
   PDM_REQUIRE_SHARED();
   const auto path = *testing::shared_dir() / "data/trajectories/eth/obsmat.txt";
