@@ -1,7 +1,8 @@
-// Identification cost per frame (brief: a 200-pedestrian scene must cost at most 5 ms per frame
-// for motion-model estimation and 30 us per frame for dominance). Each benchmark runs the whole
-// estimator over a scene and reports the estimator's own per-frame averages as counters;
-// run with --benchmark_repetitions=5 and read the medians.
+// Identification cost per annotated frame (issue 14's budget: a 200-pedestrian scene at most
+// 30 ms per frame for the motion model on 2 threads and 30 us for dominance). Each benchmark runs
+// the whole estimator over a scene, at 1 and 2 threads, and reports the estimator's own per-frame
+// averages and ORCA evaluations per frame as counters; run with --benchmark_repetitions=3 and
+// read the medians.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

@@ -30,6 +30,15 @@ void validate(const EstimatorSettings& settings) {
   if (settings.threads < 1) throw InputError("threads: expected at least 1");
   if (!(settings.mode_change_s > 0)) throw InputError("mode change: expected a time > 0 s");
   if (!(settings.stop_lookback_s >= 0)) throw InputError("stop look-back: expected a time >= 0 s");
+  if (settings.neighbour_distance_cells < 1 || settings.horizon_cells < 1 ||
+      settings.radius_cells < 1 || settings.neighbour_distance_cells > 64 ||
+      settings.horizon_cells > 64 || settings.radius_cells > 64)
+    throw InputError("grid: expected 1 to 64 cells per axis");
+  if (!(settings.model_error_dof >= 0))
+    throw InputError("model error: expected degrees of freedom >= 0 (0 = Gaussian)");
+  if (!(settings.model_error_m >= 0)) throw InputError("model error: expected a value >= 0 m");
+  if (!(settings.evidence_weight > 0 && settings.evidence_weight <= 1))
+    throw InputError("evidence weight: expected a value in (0, 1]");
   for (std::size_t k = 0; k < kP; ++k) {
     if (!(settings.support.min[k] < settings.support.max[k]) || !(settings.support.min[k] > 0))
       throw InputError(std::string(kMotionParameters[k].key) +
@@ -40,15 +49,6 @@ void validate(const EstimatorSettings& settings) {
       throw InputError(std::string(kMotionParameters[k].key) +
                        ": prior must satisfy support min <= min < max <= support max");
   }
-}
-
-void normalise_weights(Filter& f) {
-  const double top = *std::max_element(f.log_w.begin(), f.log_w.end());
-  double total = 0;
-  for (std::size_t j = 0; j < f.w.size(); ++j)
-    total += (f.w[j] = std::exp(f.log_w[j] - top));
-  for (auto& w : f.w)
-    w /= total;
 }
 
 }  // namespace
@@ -75,11 +75,56 @@ FilterEngine::FilterEngine(regression::Model model, const EstimatorSettings& set
     : model_(std::move(model)),
       s_(settings),
       form_(model_),
-      mk_(static_cast<std::size_t>(std::max(0, settings.kinematic_members))),
-      mp_(static_cast<std::size_t>(std::max(0, settings.parameter_particles))) {
+      mk_(static_cast<std::size_t>(std::max(0, settings.kinematic_members))) {
   validate(s_);
   for (std::size_t k = 0; k < kP; ++k)
     prior_sd_[k] = (s_.prior.max[k] - s_.prior.min[k]) / std::sqrt(12.0);
+  build_grid();
+}
+
+void FilterEngine::build_grid() {
+  // Continuous axes: equal-width cells over the prior's range (equal prior mass).
+  auto continuous = [&](std::size_t k, int cells) {
+    GridAxis& axis = grid_.axes[k];
+    const double lo = s_.prior.min[k], width = (s_.prior.max[k] - lo) / cells;
+    for (int c = 0; c < cells; ++c) {
+      axis.lo.push_back(lo + c * width);
+      axis.hi.push_back(lo + (c + 1) * width);
+      axis.rep.push_back(lo + (c + 0.5) * width);
+      axis.mid.push_back(axis.rep.back());
+      axis.mass.push_back(1.0 / cells);
+      axis.within_var.push_back(width * width / 12.0);
+    }
+  };
+  continuous(0, s_.neighbour_distance_cells);
+  continuous(2, s_.horizon_cells);
+  continuous(3, s_.radius_cells);
+  // Max neighbours: integer ranges, finer where one more neighbour changes the most.
+  GridAxis& mn = grid_.axes[1];
+  const int first = static_cast<int>(std::lround(s_.prior.min[1]));
+  const int last = static_cast<int>(std::lround(s_.prior.max[1]));
+  static constexpr int kStarts[] = {1, 2, 3, 5, 8, 13, 21, 31, 41, 61, 1 << 30};
+  const double count = last - first + 1;
+  for (std::size_t c = 0; c + 1 < std::size(kStarts); ++c) {
+    const int a = std::max(first, kStarts[c]), b = std::min(last, kStarts[c + 1] - 1);
+    if (a > b) continue;
+    const double n = b - a + 1;
+    mn.lo.push_back(a);
+    mn.hi.push_back(b);
+    mn.rep.push_back(std::round(0.5 * (a + b)));
+    mn.mid.push_back(0.5 * (a + b));
+    mn.mass.push_back(n / count);
+    mn.within_var.push_back((n * n - 1.0) / 12.0);
+  }
+  const auto& ax = grid_.axes;
+  grid_.cells = ax[0].size() * ax[1].size() * ax[2].size() * ax[3].size();
+  grid_.log_prior.resize(grid_.cells);
+  for (std::size_t i = 0; i < ax[0].size(); ++i)
+    for (std::size_t j = 0; j < ax[1].size(); ++j)
+      for (std::size_t a = 0; a < ax[2].size(); ++a)
+        for (std::size_t b = 0; b < ax[3].size(); ++b)
+          grid_.log_prior[grid_.index(i, j, a, b)] =
+              std::log(ax[0].mass[i] * ax[1].mass[j] * ax[2].mass[a] * ax[3].mass[b]);
 }
 
 double FilterEngine::reflect(std::size_t k, double u) const {
@@ -100,21 +145,11 @@ sim::AgentSettings FilterEngine::agent_settings(const double* theta) const {
   return a;
 }
 
-std::array<double, kTheta> FilterEngine::theta_mean(const Filter& f) const {
-  std::array<double, kTheta> m{};
-  for (std::size_t j = 0; j < mp_; ++j)
-    for (std::size_t k = 0; k < kTheta; ++k)
-      m[k] += f.w[j] * f.theta[j * kTheta + k];
-  return m;
-}
-
 void FilterEngine::gather_neighbours(Filter& f, const Snapshot& snap, const SpatialGrid& grid,
                                      std::uint32_t self) const {
-  // Neighbour candidates: nearest first, within the particles' largest neighbour distance, around
+  // Neighbour candidates: nearest first, within the grid's largest neighbour distance, around
   // the pedestrian's snapshot position (its own state when it was not in the snapshot).
-  float max_nd = 0;
-  for (std::size_t j = 0; j < mp_; ++j)
-    max_nd = std::max(max_nd, f.p[j]);
+  const double max_nd = grid_.axes[0].rep.back();
   double cx = 0, cy = 0;
   if (self != kNoEntry) {
     cx = snap.xs[self], cy = snap.ys[self];
@@ -147,8 +182,7 @@ void FilterEngine::add_to_snapshot(const Filter& f, Snapshot& snap) const {
   } else {
     px = f.last_x, py = f.last_y;
   }
-  for (std::size_t j = 0; j < mp_; ++j)
-    r += f.w[j] * f.theta[j * kTheta + 3];
+  r = f.theta_mean[3];
   snap.xs.push_back(px), snap.ys.push_back(py);
   snap.vx.push_back(static_cast<float>(vx)), snap.vy.push_back(static_cast<float>(vy));
   snap.radius.push_back(static_cast<float>(r));
@@ -160,35 +194,167 @@ Filter FilterEngine::start(std::int64_t id, const Sighting& seen) const {
   f.first_time_s = f.last_time_s = seen.time_s;
   f.frames_seen = 1;
   f.x.assign(mk_ * kKin, 0.0);
-  f.theta.assign(mp_ * kTheta, 0.0);
-  f.log_w.assign(mp_, 0.0);
-  f.w.assign(mp_, 1.0 / static_cast<double>(mp_));
-  f.p.assign(kP * mp_, 0.0F);
+  f.log_lik.assign(grid_.cells, 0.0);
   f.rng = Rng(stream_seed(s_.seed, id));
-  // Latin-hypercube draws of the uniform prior over the support: one stratum per member,
-  // shuffled per parameter, jittered inside the stratum.
-  auto stratified = [&](std::size_t count, std::size_t k, auto&& store) {
-    std::vector<std::size_t> order(count);
-    std::iota(order.begin(), order.end(), 0);
-    for (std::size_t i = count - 1; i > 0; --i)
-      std::swap(order[i], order[static_cast<std::size_t>(f.rng.next() % (i + 1))]);
-    for (std::size_t i = 0; i < count; ++i) {
-      const double q = (static_cast<double>(order[i]) + 0.05 + 0.9 * f.rng.uniform()) /
-                       static_cast<double>(count);
-      store(i, s_.prior.min[k] + (s_.prior.max[k] - s_.prior.min[k]) * q);
-    }
-  };
-  for (std::size_t k = 0; k < kTheta; ++k)
-    stratified(mp_, k, [&](std::size_t j, double v) { par(f, j)[k] = v; });
-  stratified(mk_, 4, [&](std::size_t i, double v) { kin(f, i)[kSpeed] = v; });
+  // Latin-hypercube draws of the preferred-speed prior: one stratum per member, shuffled,
+  // jittered inside the stratum.
+  std::vector<std::size_t> order(mk_);
+  std::iota(order.begin(), order.end(), 0);
+  for (std::size_t i = mk_ - 1; i > 0; --i)
+    std::swap(order[i], order[static_cast<std::size_t>(f.rng.next() % (i + 1))]);
   for (std::size_t i = 0; i < mk_; ++i) {
+    const double q =
+        (static_cast<double>(order[i]) + 0.05 + 0.9 * f.rng.uniform()) / static_cast<double>(mk_);
+    kin(f, i)[kSpeed] = s_.prior.min[4] + (s_.prior.max[4] - s_.prior.min[4]) * q;
     kin(f, i)[kPx] = seen.x_m;
     kin(f, i)[kPy] = seen.y_m;
   }
   f.last_x = seen.x_m;
   f.last_y = seen.y_m;
-  refresh_parameters(f);
+  summarise_grid(f);
   return f;
+}
+
+void FilterEngine::summarise_grid(Filter& f) const {
+  // Posterior = prior x exp(log-likelihood), normalised; per-axis means and variances (between
+  // cells plus the prior's spread inside a cell) and the moments of the linear dominance part.
+  const auto& ax = grid_.axes;
+  f.post.resize(grid_.cells);
+  double top = -1e300;
+  for (std::size_t c = 0; c < grid_.cells; ++c)
+    top = std::max(top, f.post[c] = grid_.log_prior[c] + f.log_lik[c]);
+  double total = 0;
+  for (auto& w : f.post)
+    total += (w = std::exp(w - top));
+  for (auto& w : f.post)
+    w /= total;
+  std::array<std::vector<double>, kTheta> marginal;
+  for (std::size_t k = 0; k < kTheta; ++k)
+    marginal[k].assign(ax[k].size(), 0.0);
+  double lin = 0, lin_sq = 0;
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < ax[0].size(); ++i)
+    for (std::size_t j = 0; j < ax[1].size(); ++j)
+      for (std::size_t a = 0; a < ax[2].size(); ++a)
+        for (std::size_t b = 0; b < ax[3].size(); ++b, ++c) {
+          const double w = f.post[c];
+          marginal[0][i] += w, marginal[1][j] += w, marginal[2][a] += w, marginal[3][b] += w;
+          const double l = form_.c[0] * ax[0].mid[i] + form_.c[1] * ax[1].mid[j] +
+                           form_.c[2] * ax[2].mid[a] + form_.c[3] * ax[3].mid[b];
+          lin += w * l;
+          lin_sq += w * l * l;
+        }
+  double within = 0;
+  for (std::size_t k = 0; k < kTheta; ++k) {
+    double m = 0, m2 = 0, wv = 0;
+    for (std::size_t i = 0; i < ax[k].size(); ++i) {
+      m += marginal[k][i] * ax[k].mid[i];
+      m2 += marginal[k][i] * ax[k].mid[i] * ax[k].mid[i];
+      wv += marginal[k][i] * ax[k].within_var[i];
+    }
+    f.theta_mean[k] = m;
+    f.theta_var[k] = std::max(0.0, m2 - m * m) + wv;
+    within += static_cast<double>(form_.c[k]) * form_.c[k] * wv;
+  }
+  f.grid_dominance_mean = lin;
+  f.grid_dominance_var = std::max(0.0, lin_sq - lin * lin) + within;
+}
+
+bool FilterEngine::predict_grid(Filter& f, sim::Vec2 position, sim::Vec2 velocity, sim::Vec2 pref,
+                                double dt_s) const {
+  // Neighbour distance and max neighbours act only through the neighbour set: the k nearest
+  // candidates, k = min(#within neighbour distance, max neighbours). The distinct k of this step
+  // are predicted once each for every (horizon, radius); every cell maps onto one of them.
+  const auto& ax = grid_.axes;
+  f.set_sizes.clear();
+  f.set_of_cell.resize(ax[0].size() * ax[1].size());
+  std::vector<std::size_t> within(ax[0].size());
+  for (std::size_t i = 0; i < ax[0].size(); ++i) {
+    const float nd = static_cast<float>(ax[0].rep[i]);
+    within[i] = static_cast<std::size_t>(
+        std::lower_bound(f.candidate_dist.begin(), f.candidate_dist.end(), nd * nd) -
+        f.candidate_dist.begin());
+    for (std::size_t j = 0; j < ax[1].size(); ++j)
+      f.set_sizes.push_back(std::min(within[i], static_cast<std::size_t>(ax[1].rep[j])));
+  }
+  std::vector<std::size_t> all = f.set_sizes;
+  std::sort(f.set_sizes.begin(), f.set_sizes.end());
+  f.set_sizes.erase(std::unique(f.set_sizes.begin(), f.set_sizes.end()), f.set_sizes.end());
+  for (std::size_t ij = 0; ij < all.size(); ++ij)
+    f.set_of_cell[ij] = static_cast<std::size_t>(
+        std::lower_bound(f.set_sizes.begin(), f.set_sizes.end(), all[ij]) - f.set_sizes.begin());
+  if (within.front() != within.back()) ++f.informative[0];
+  if (within.back() > static_cast<std::size_t>(ax[1].rep.front())) ++f.informative[1];
+  const std::size_t per_set = ax[2].size() * ax[3].size();
+  const std::size_t n = f.set_sizes.size() * per_set;
+  f.step_qx.resize(n), f.step_qy.resize(n), f.deviates.resize(n);
+  bool interacted = false;
+  for (std::size_t k = 0; k < f.set_sizes.size(); ++k)
+    for (std::size_t a = 0; a < ax[2].size(); ++a)
+      for (std::size_t b = 0; b < ax[3].size(); ++b) {
+        const std::size_t slot = (k * ax[2].size() + a) * ax[3].size() + b;
+        if (f.set_sizes[k] == 0 && (a > 0 || b > 0)) {  // free walking: one prediction
+          f.step_qx[slot] = f.step_qx[k * per_set], f.step_qy[slot] = f.step_qy[k * per_set];
+          f.deviates[slot] = f.deviates[k * per_set];
+          continue;
+        }
+        sim::AgentSettings s;
+        s.neighbor_dist_m = 1e9F;
+        s.max_neighbors = static_cast<int>(f.set_sizes[k]);
+        s.time_horizon_s = static_cast<float>(ax[2].rep[a]);
+        s.radius_m = static_cast<float>(ax[3].rep[b]);
+        s.max_speed_mps = s_.max_speed_mps;
+        bool moved = false;
+        float deviation = 0;
+        sim::Vec2 v;
+        const sim::Vec2 q =
+            integrate(f, s, position, velocity, pref, dt_s, f.set_sizes[k], &v, &moved, &deviation);
+        f.step_qx[slot] = q.x, f.step_qy[slot] = q.y;
+        f.deviates[slot] = deviation > s_.interaction_threshold_mps;
+        interacted = interacted || moved;
+      }
+  // Posterior probability (before this step's update) that neighbours change the velocity.
+  f.p_interacting = 0;
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < ax[0].size(); ++i)
+    for (std::size_t j = 0; j < ax[1].size(); ++j) {
+      const std::size_t base = f.set_of_cell[i * ax[1].size() + j] * per_set;
+      for (std::size_t ab = 0; ab < per_set; ++ab, ++c)
+        if (f.deviates[base + ab]) f.p_interacting += f.post[c];
+    }
+  return interacted;
+}
+
+void FilterEngine::update_grid(Filter& f, const Sighting* seen, double dt_s,
+                               double pred_var) const {
+  // Forgetting (the evidence window), then the step's Student-t log-likelihood of the observed
+  // position under each cell's prediction. The scale is sigma^2 + model error^2 (per 0.4 s) +
+  // the EAKF's predictive variance; heavy tails bound what one unexplained step can do.
+  const double forget = std::exp(-dt_s / s_.window_s);
+  for (auto& l : f.log_lik)
+    l *= forget;
+  if (seen) {
+    const auto& ax = grid_.axes;
+    const std::size_t per_set = ax[2].size() * ax[3].size();
+    const double model_var = s_.model_error_m * s_.model_error_m * dt_s / 0.4;
+    const double scale = s_.measurement_noise_m * s_.measurement_noise_m + model_var + pred_var;
+    const double nu = s_.model_error_dof;
+    std::vector<double> ll(f.step_qx.size());
+    for (std::size_t slot = 0; slot < ll.size(); ++slot) {
+      const double ex = seen->x_m - f.step_qx[slot], ey = seen->y_m - f.step_qy[slot];
+      const double r2 = (ex * ex + ey * ey) / scale;
+      ll[slot] =
+          s_.evidence_weight * (nu > 0 ? -0.5 * (nu + 2.0) * std::log1p(r2 / nu) : -0.5 * r2);
+    }
+    std::size_t c = 0;
+    for (std::size_t i = 0; i < ax[0].size(); ++i)
+      for (std::size_t j = 0; j < ax[1].size(); ++j) {
+        const double* base = ll.data() + f.set_of_cell[i * ax[1].size() + j] * per_set;
+        for (std::size_t ab = 0; ab < per_set; ++ab, ++c)
+          f.log_lik[c] += base[ab];
+      }
+  }
+  summarise_grid(f);
 }
 
 void FilterEngine::initialise_state(Filter& f, const Sighting& seen) const {
@@ -208,15 +374,6 @@ void FilterEngine::initialise_state(Filter& f, const Sighting& seen) const {
   f.state_ready = true;
   f.last_x = seen.x_m;
   f.last_y = seen.y_m;
-}
-
-void FilterEngine::refresh_parameters(Filter& f) const {
-  // Particle j is paired with EAKF member j mod mk for its preferred speed.
-  for (std::size_t j = 0; j < mp_; ++j) {
-    for (std::size_t k = 0; k < kTheta; ++k)
-      f.p[k * mp_ + j] = static_cast<float>(f.theta[j * kTheta + k]);
-    f.p[4 * mp_ + j] = static_cast<float>(f.x[(j % mk_) * kKin + kSpeed]);
-  }
 }
 
 sim::Vec2 FilterEngine::integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2 position,
@@ -271,12 +428,7 @@ void FilterEngine::step(Filter& f, const Sighting& seen, const Snapshot& snap,
 
 void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
   const double dt = seen.time_s - f.last_time_s;
-  auto within_of = [&](float nd) {
-    return static_cast<std::size_t>(
-        std::lower_bound(f.candidate_dist.begin(), f.candidate_dist.end(), nd * nd) -
-        f.candidate_dist.begin());
-  };
-  // EAKF members: their own state and speed, the interaction parameters' posterior mean.
+  // The EAKF's mean state and preferred velocity: the starting point of every grid prediction.
   double mean_px = 0, mean_py = 0, mean_vx = 0, mean_vy = 0, mean_dir = 0, mean_speed = 0;
   for (std::size_t i = 0; i < mk_; ++i) {
     const double* x = kin(f, i);
@@ -285,43 +437,27 @@ void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
   }
   const double nk = static_cast<double>(mk_);
   mean_px /= nk, mean_py /= nk, mean_vx /= nk, mean_vy /= nk, mean_dir /= nk, mean_speed /= nk;
-  const auto theta_bar = theta_mean(f);
-  const sim::AgentSettings a_bar = agent_settings(theta_bar.data());
-  const std::size_t within_bar = within_of(a_bar.neighbor_dist_m);
   const double scale = std::sqrt(dt / 0.4);  // noise levels are given per 0.4 s
-  // Particles: the EAKF's mean state and speed, each particle's own interaction parameters.
   const sim::Vec2 pref_bar{static_cast<float>(mean_speed * std::cos(mean_dir)),
                            static_cast<float>(mean_speed * std::sin(mean_dir))};
-  bool interacted = false, truncated = false;
-  double p_interacting = 0;  // posterior probability that neighbours change the velocity
-  std::size_t min_count = kMaxCandidates + 1, max_count = 0;
-  f.particle_x.resize(mp_);
-  f.particle_y.resize(mp_);
-  for (std::size_t j = 0; j < mp_; ++j) {
-    const sim::AgentSettings a = agent_settings(par(f, j));
-    const std::size_t within = within_of(a.neighbor_dist_m);
-    min_count = std::min(min_count, within);
-    max_count = std::max(max_count, within);
-    if (within > static_cast<std::size_t>(a.max_neighbors)) truncated = true;
-    sim::Vec2 v;
-    float deviation = 0;
-    const sim::Vec2 q =
-        integrate(f, a, {float(mean_px), float(mean_py)}, {float(mean_vx), float(mean_vy)},
-                  pref_bar, dt, within, &v, &interacted, &deviation);
-    if (deviation > s_.interaction_threshold_mps) p_interacting += f.w[j];
-    f.particle_x[j] = q.x;
-    f.particle_y[j] = q.y;
-  }
+  const bool interacted = predict_grid(f, {float(mean_px), float(mean_py)},
+                                       {float(mean_vx), float(mean_vy)}, pref_bar, dt);
   // EAKF members walk at their preferred velocity (default): the walking speed then identifies
-  // the preferred speed, and ORCA (with interaction parameters that are still uncertain) does
-  // not pull it around; the particles above carry the interactions. With orca_kinematics the
-  // members move with ORCA among the neighbours when the particles say that neighbours matter
-  // now (the first version; measured worse for the preferred speed, docs/identify.md).
+  // the preferred speed, and ORCA with uncertain interaction parameters does not pull it around;
+  // the grid carries the interactions. With orca_kinematics the members move with ORCA among the
+  // neighbours (posterior-mean settings) when the grid says that neighbours matter now.
   bool unused = false;
+  const sim::AgentSettings a_bar = agent_settings(f.theta_mean.data());
+  const std::size_t within_bar =
+      f.p_interacting >= 0.5
+          ? static_cast<std::size_t>(
+                std::lower_bound(f.candidate_dist.begin(), f.candidate_dist.end(),
+                                 a_bar.neighbor_dist_m * a_bar.neighbor_dist_m) -
+                f.candidate_dist.begin())
+          : 0;
   f.prev.resize(2 * mk_);
   for (std::size_t i = 0; i < mk_; ++i)
     std::copy_n(kin(f, i) + kPx, 2, f.prev.data() + 2 * i);
-  const std::size_t within_eakf = p_interacting >= 0.5 ? within_bar : 0;
   const float vmax = s_.max_speed_mps;
   for (std::size_t i = 0; i < mk_; ++i) {
     double* x = kin(f, i);
@@ -331,7 +467,7 @@ void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
     sim::Vec2 v, q;
     if (s_.orca_kinematics) {
       q = integrate(f, a_bar, {float(x[kPx]), float(x[kPy])}, {float(x[kVx]), float(x[kVy])}, pref,
-                    dt, within_eakf, &v, &unused);
+                    dt, within_bar, &v, &unused);
     } else {
       v = sim::abs_sq(pref) > vmax * vmax ? sim::normalize(pref) * vmax : pref;
       q = sim::Vec2{float(x[kPx]), float(x[kPy])} + v * static_cast<float>(dt);
@@ -342,48 +478,34 @@ void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
     x[kVy] = v.y + s_.velocity_noise_mps * scale * f.rng.normal();
     x[kDir] += s_.direction_noise_rad * scale * f.rng.normal();
   }
-  {
-    if (s_.standing_mode && standing_step(f, seen, dt, scale)) {
-      // A pedestrian standing (arrived at a goal, waiting): the walker model does not apply, so
-      // the step says nothing about the preferred speed or direction, nor about the interaction
-      // parameters (the particles predict a walker). The position is still tracked.
-      if (!f.standing) restore_speed_before_stop(f, seen.time_s);
-      f.standing = true;
-      const double forget = std::exp(-dt / s_.window_s);
-      for (auto& lw : f.log_w)
-        lw *= forget;
-      normalise_weights(f);
-      update_kinematics(f, seen, true);
-      relax_speed(f, dt);
-      refresh_parameters(f);
-      return;
-    }
-    // Predictive position variance of the EAKF (per axis), for the particle likelihood.
-    double var = 0, px = 0, py = 0;
-    for (std::size_t i = 0; i < mk_; ++i)
-      px += kin(f, i)[kPx], py += kin(f, i)[kPy];
-    px /= nk, py /= nk;
-    for (std::size_t i = 0; i < mk_; ++i)
-      var += std::pow(kin(f, i)[kPx] - px, 2) + std::pow(kin(f, i)[kPy] - py, 2);
-    var /= 2 * (nk - 1);
-    if (interacted) {
-      weigh_and_resample(f, seen, dt, var);
-      ++f.informative[2], ++f.informative[3];
-      if (min_count != max_count) ++f.informative[0];
-      if (truncated) ++f.informative[1];
-    } else {
-      const double forget = std::exp(-dt / s_.window_s);
-      for (auto& lw : f.log_w)
-        lw *= forget;
-      normalise_weights(f);
-    }
-    update_kinematics(f, seen, false);
-    ++f.informative[4];
-    f.standing = false;
-    remember_speed(f, seen.time_s);
+  if (s_.standing_mode && standing_step(f, seen, dt, scale)) {
+    // A pedestrian standing (arrived at a goal, waiting): the walker model does not apply, so
+    // the step says nothing about the preferred speed or direction, nor about the interaction
+    // parameters (the grid predicts a walker). The position is still tracked.
+    if (!f.standing) restore_speed_before_stop(f, seen.time_s);
+    f.standing = true;
+    update_grid(f, nullptr, dt, 0);
+    update_kinematics(f, seen, 0.0);
+    relax_speed(f, dt);
+    return;
   }
+  // Predictive position variance of the EAKF (per axis), for the grid likelihood.
+  double var = 0, px = 0, py = 0;
+  for (std::size_t i = 0; i < mk_; ++i)
+    px += kin(f, i)[kPx], py += kin(f, i)[kPy];
+  px /= nk, py /= nk;
+  for (std::size_t i = 0; i < mk_; ++i)
+    var += std::pow(kin(f, i)[kPx] - px, 2) + std::pow(kin(f, i)[kPy] - py, 2);
+  var /= 2 * (nk - 1);
+  if (interacted) ++f.informative[2], ++f.informative[3];
+  update_grid(f, interacted ? &seen : nullptr, dt, var);
+  // Held back by neighbours, the walking velocity says little about the preferred one: the
+  // speed and direction learn from the step only as far as free walking is probable.
+  update_kinematics(f, seen, 1.0 - f.p_interacting);
+  ++f.informative[4];
+  f.standing = false;
+  remember_speed(f, seen.time_s);
   relax_speed(f, dt);
-  refresh_parameters(f);
 }
 
 bool FilterEngine::standing_step(Filter& f, const Sighting& seen, double dt_s, double scale) const {
@@ -461,7 +583,8 @@ void FilterEngine::restore_speed_before_stop(Filter& f, double time_s) const {
     kin(f, i)[kSpeed] = f.speed_history[slot * mk_ + i];
 }
 
-void FilterEngine::update_kinematics(Filter& f, const Sighting& seen, bool standing) const {
+void FilterEngine::update_kinematics(Filter& f, const Sighting& seen,
+                                     double speed_information) const {
   const double r = s_.measurement_noise_m * s_.measurement_noise_m;
   const double n = static_cast<double>(mk_);
   std::vector<double>& dz = f.dz;
@@ -485,12 +608,14 @@ void FilterEngine::update_kinematics(Filter& f, const Sighting& seen, bool stand
     for (std::size_t i = 0; i < mk_; ++i)
       dz[i] = mean_post - mean[c] + (alpha - 1.0) * (kin(f, i)[c] - mean[c]);
     for (std::size_t s = 0; s < kKin; ++s) {
-      // Standing: the position carries no information on the preferred velocity.
-      if (s == c || (standing && (s == kDir || s == kSpeed))) continue;
+      if (s == c) continue;
       double cov = 0;
       for (std::size_t i = 0; i < mk_; ++i)
         cov += (kin(f, i)[s] - mean[s]) * (kin(f, i)[c] - mean[c]);
-      const double b = cov / (n - 1) / var;
+      // The preferred velocity learns only the share speed_information of the step.
+      const double gain = s == kDir || s == kSpeed ? speed_information : 1.0;
+      if (!(gain > 0)) continue;
+      const double b = gain * cov / (n - 1) / var;
       for (std::size_t i = 0; i < mk_; ++i)
         kin(f, i)[s] += b * dz[i];
     }
@@ -523,62 +648,56 @@ void FilterEngine::relax_speed(Filter& f, double dt_s) const {
   }
 }
 
-void FilterEngine::weigh_and_resample(Filter& f, const Sighting& seen, double dt_s,
-                                      double pred_var) const {
-  const double forget = std::exp(-dt_s / s_.window_s);
-  const double var = s_.measurement_noise_m * s_.measurement_noise_m +
-                     s_.model_error_m * s_.model_error_m + pred_var;
-  for (std::size_t j = 0; j < mp_; ++j) {
-    const double ex = seen.x_m - f.particle_x[j], ey = seen.y_m - f.particle_y[j];
-    f.log_w[j] = f.log_w[j] * forget - (ex * ex + ey * ey) / (2.0 * var);
+std::pair<double, double> FilterEngine::dominance_moments(const Filter& f) const {
+  // d = c0 + (linear part over the grid) + c_speed * clamp(speed); the grid part's moments are
+  // kept by summarise_grid, the speed's come from the members (independent of the grid).
+  double m = 0, m2 = 0;
+  const double n = static_cast<double>(mk_);
+  for (std::size_t i = 0; i < mk_; ++i) {
+    const double u =
+        std::clamp(static_cast<float>(kin(f, i)[kSpeed]), form_.lo[4], form_.hi[4]) * form_.c[4];
+    m += u / n, m2 += u * u / n;
   }
-  normalise_weights(f);
-  double sum_sq = 0;
-  for (double w : f.w)
-    sum_sq += w * w;
-  const double n = static_cast<double>(mp_);
-  if (1.0 / sum_sq >= 0.5 * n) return;
-  // Systematic resampling, then kernel jitter with Liu-West shrinkage (mean and spread kept).
-  const std::vector<double> old = f.theta;
-  const double start = f.rng.uniform() / n;
-  double cumulative = f.w[0];
-  std::size_t src = 0;
-  for (std::size_t j = 0; j < mp_; ++j) {
-    const double target = start + static_cast<double>(j) / n;
-    while (cumulative < target && src + 1 < mp_)
-      cumulative += f.w[++src];
-    std::copy_n(old.data() + src * kTheta, kTheta, par(f, j));
-  }
-  const double h = s_.jitter, a = std::sqrt(1.0 - h * h);
-  for (std::size_t k = 0; k < kTheta; ++k) {
-    double mean = 0, var_k = 0;
-    for (std::size_t j = 0; j < mp_; ++j)
-      mean += par(f, j)[k];
-    mean /= n;
-    for (std::size_t j = 0; j < mp_; ++j)
-      var_k += std::pow(par(f, j)[k] - mean, 2);
-    const double sd = std::sqrt(var_k / (n - 1));
-    for (std::size_t j = 0; j < mp_; ++j) {
-      double& u = par(f, j)[k];
-      u = reflect(k, a * u + (1.0 - a) * mean + h * sd * f.rng.normal());
-    }
-  }
-  std::fill(f.log_w.begin(), f.log_w.end(), 0.0);
-  std::fill(f.w.begin(), f.w.end(), 1.0 / n);
+  const double mean = form_.c0 + f.grid_dominance_mean + m;
+  const double var = f.grid_dominance_var + std::max(0.0, m2 - m * m) * n / (n - 1);
+  return {std::clamp(mean, 0.0, 1.0), std::sqrt(var)};
 }
 
-std::pair<double, double> FilterEngine::dominance_moments(const Filter& f) const {
-  double sum = 0, sum_sq = 0;
-  for (std::size_t j = 0; j < mp_; ++j) {
-    double d = form_.c0;
-    for (std::size_t k = 0; k < kP; ++k)
-      d += form_.c[k] * std::clamp(f.p[k * mp_ + j], form_.lo[k], form_.hi[k]);
-    d = std::clamp(d, 0.0, 1.0);
-    sum += f.w[j] * d;
-    sum_sq += f.w[j] * d * d;
+namespace {
+
+// Quantile q of a piecewise-uniform distribution (cell masses over [lo, hi] intervals).
+double cell_quantile(const GridAxis& axis, const std::vector<double>& mass, double q,
+                     bool integer) {
+  double cumulative = 0;
+  for (std::size_t i = 0; i < axis.size(); ++i) {
+    if (cumulative + mass[i] >= q && mass[i] > 0) {
+      const double t = (q - cumulative) / mass[i];
+      if (!integer) return axis.lo[i] + t * (axis.hi[i] - axis.lo[i]);
+      const double n = axis.hi[i] - axis.lo[i] + 1;
+      return axis.lo[i] + std::min(n - 1, std::floor(t * n));
+    }
+    cumulative += mass[i];
   }
-  return {sum, std::sqrt(std::max(0.0, sum_sq - sum * sum))};
+  return axis.hi.back();
 }
+
+// One-sided 95 % quantile of Student's t with `dof` degrees of freedom (Cornish-Fisher
+// expansion around the normal quantile; within 0.2 % for dof >= 3).
+double student_t95(std::size_t dof) {
+  const double z = 1.6448536269514722, n = static_cast<double>(std::max<std::size_t>(dof, 3));
+  const double z3 = z * z * z, z5 = z3 * z * z;
+  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n);
+}
+
+// Radical inverse in base b: a low-discrepancy point in [0, 1) for sample index i.
+double radical_inverse(std::size_t i, std::size_t b) {
+  double inv = 1.0 / static_cast<double>(b), f = inv, r = 0;
+  for (; i > 0; i /= b, f *= inv)
+    r += f * static_cast<double>(i % b);
+  return r;
+}
+
+}  // namespace
 
 PedestrianEstimate FilterEngine::summarise(const Filter& f) const {
   PedestrianEstimate e;
@@ -587,29 +706,39 @@ PedestrianEstimate FilterEngine::summarise(const Filter& f) const {
   e.first_time_s = f.first_time_s;
   e.last_time_s = f.last_time_s;
   e.mean_speed_mps = f.path_time_s > 0 ? f.path_m / f.path_time_s : 0;
-  double w_sq = 0;
-  for (double w : f.w)
-    w_sq += w * w;
-  const double bessel = w_sq < 1.0 ? 1.0 / (1.0 - w_sq) : 1.0;
+  const auto& ax = grid_.axes;
+  std::array<std::vector<double>, kTheta> marginal;
+  for (std::size_t k = 0; k < kTheta; ++k)
+    marginal[k].assign(ax[k].size(), 0.0);
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < ax[0].size(); ++i)
+    for (std::size_t j = 0; j < ax[1].size(); ++j)
+      for (std::size_t a = 0; a < ax[2].size(); ++a)
+        for (std::size_t b = 0; b < ax[3].size(); ++b, ++c) {
+          marginal[0][i] += f.post[c], marginal[1][j] += f.post[c];
+          marginal[2][a] += f.post[c], marginal[3][b] += f.post[c];
+        }
+  const double n = static_cast<double>(mk_);
+  double speed_mean = 0, speed_var = 0;
+  for (std::size_t i = 0; i < mk_; ++i)
+    speed_mean += kin(f, i)[kSpeed] / n;
+  for (std::size_t i = 0; i < mk_; ++i)
+    speed_var += std::pow(kin(f, i)[kSpeed] - speed_mean, 2) / (n - 1);
   for (std::size_t k = 0; k < kP; ++k) {
-    double mean = 0, var = 0;
-    if (k < kTheta) {
-      for (std::size_t j = 0; j < mp_; ++j)
-        mean += f.w[j] * f.theta[j * kTheta + k];
-      for (std::size_t j = 0; j < mp_; ++j)
-        var += f.w[j] * std::pow(f.theta[j * kTheta + k] - mean, 2);
-      var *= bessel;
-    } else {
-      const double n = static_cast<double>(mk_);
-      for (std::size_t i = 0; i < mk_; ++i)
-        mean += kin(f, i)[kSpeed] / n;
-      for (std::size_t i = 0; i < mk_; ++i)
-        var += std::pow(kin(f, i)[kSpeed] - mean, 2);
-      var /= n - 1;
-    }
     ParameterEstimate& pe = e.parameters[k];
-    pe.mean = mean;
-    pe.sd = std::sqrt(var);
+    if (k < kTheta) {
+      pe.mean = f.theta_mean[k];
+      pe.sd = std::sqrt(f.theta_var[k]);
+      pe.low = cell_quantile(ax[k], marginal[k], 0.05, k == 1);
+      pe.high = cell_quantile(ax[k], marginal[k], 0.95, k == 1);
+    } else {
+      pe.mean = speed_mean;
+      pe.sd = std::sqrt(speed_var);
+      // Student-t quantile with mk - 1 degrees of freedom: the sd is an ensemble estimate.
+      const double t95 = student_t95(mk_ - 1);
+      pe.low = std::max(s_.support.min[4], speed_mean - t95 * pe.sd);
+      pe.high = std::min(s_.support.max[4], speed_mean + t95 * pe.sd);
+    }
     pe.prior_sd = prior_sd_[k];
     pe.informative_steps = f.informative[k];
     if (pe.informative_steps == 0)
@@ -619,29 +748,53 @@ PedestrianEstimate FilterEngine::summarise(const Filter& f) const {
       pe.identifiability = Identifiability::identified;
     else
       pe.identifiability = Identifiability::weak;
-    pe.outside_study_box = mean < kMotionParameters[k].min || mean > kMotionParameters[k].max;
+    pe.outside_study_box = pe.mean < kMotionParameters[k].min || pe.mean > kMotionParameters[k].max;
   }
-  std::vector<std::pair<double, double>> d(mp_);  // (dominance, weight)
-  for (std::size_t j = 0; j < mp_; ++j) {
+  // Dominance: deterministic samples of the posterior. Cells by systematic sampling of the
+  // grid posterior, a low-discrepancy point inside each cell (uniform prior there), the speed
+  // from a Gaussian with the members' mean and sd (its quantiles through the same points).
+  constexpr std::size_t kSamples = 1024;
+  std::vector<double> d(kSamples);
+  std::vector<double> cumulative(grid_.cells);
+  std::partial_sum(f.post.begin(), f.post.end(), cumulative.begin());
+  const double speed_sd = std::sqrt(speed_var);
+  for (std::size_t s = 0; s < kSamples; ++s) {
+    const double u = (static_cast<double>(s) + 0.5) / kSamples;
+    std::size_t cell = static_cast<std::size_t>(
+        std::lower_bound(cumulative.begin(), cumulative.end(), u * cumulative.back()) -
+        cumulative.begin());
+    cell = std::min(cell, grid_.cells - 1);
+    std::size_t rest = cell;
+    std::array<std::size_t, kTheta> idx{};
+    for (std::size_t k = kTheta; k-- > 0;) {
+      idx[k] = rest % ax[k].size();
+      rest /= ax[k].size();
+    }
     MotionParameters p{};
-    for (std::size_t k = 0; k < kP; ++k)
-      p[k] = f.p[k * mp_ + j];
-    d[j] = {dominance_of(model_, p), f.w[j]};
+    static constexpr std::size_t kBases[] = {2, 3, 5, 7, 11};
+    for (std::size_t k = 0; k < kTheta; ++k) {
+      const double t = radical_inverse(s + 1, kBases[k]);
+      p[k] = k == 1 ? std::floor(ax[k].lo[idx[k]] + t * (ax[k].hi[idx[k]] - ax[k].lo[idx[k]] + 1))
+                    : ax[k].lo[idx[k]] + t * (ax[k].hi[idx[k]] - ax[k].lo[idx[k]]);
+    }
+    // Speed: mean + sd * z, z from the inverse logistic approximation of the normal quantile.
+    const double t = std::clamp(radical_inverse(s + 1, kBases[4]), 1e-6, 1 - 1e-6);
+    p[4] = speed_mean + speed_sd * 0.5513 * std::log(t / (1 - t));
+    d[s] = dominance_of(model_, p);
   }
-  const auto [mean, sd] = dominance_moments(f);
-  e.dominance = mean;
-  e.dominance_sd = sd;
+  double mean = 0, sq = 0;
+  for (double v : d)
+    mean += v / kSamples;
+  for (double v : d)
+    sq += (v - mean) * (v - mean) / kSamples;
   std::sort(d.begin(), d.end());
-  auto quantile = [&](double q) {
-    double cumulative = 0;
-    for (const auto& [value, weight] : d)
-      if ((cumulative += weight) >= q) return value;
-    return d.back().first;
-  };
-  e.dominance_low = quantile(0.05);
-  e.dominance_high = quantile(0.95);
+  e.dominance = mean;
+  e.dominance_sd = std::sqrt(sq);
+  e.dominance_low = d[static_cast<std::size_t>(0.05 * kSamples)];
+  e.dominance_high = d[static_cast<std::size_t>(0.95 * kSamples) - 1];
   return e;
 }
+
 }  // namespace detail
 
 std::string_view identifiability_name(Identifiability value) {
@@ -662,4 +815,5 @@ double dominance_of(const regression::Model& model, const MotionParameters& para
     p[k] = std::clamp(p[k], kMotionParameters[k].min, kMotionParameters[k].max);
   return regression::clamp_dominance(model.predict(p));
 }
+
 }  // namespace pdm::identify

@@ -51,12 +51,17 @@ inline constexpr std::uint32_t kNoEntry = 0xFFFFFFFFu;
 
 struct Filter {
   std::int64_t id = 0;
-  bool state_ready = false;   // velocity and direction set (after the second observation)
-  std::vector<double> x;      // EAKF members x kKin, row-major
-  std::vector<double> theta;  // particles x kTheta, row-major (parameter units)
-  std::vector<double> log_w;  // per particle
-  std::vector<double> w;      // normalised weights
-  std::vector<float> p;       // kP x particles (SoA): particle parameters + paired speed
+  bool state_ready = false;  // velocity and direction set (after the second observation)
+  std::vector<double> x;     // EAKF members x kKin, row-major
+  // Interaction-parameter posterior on the grid (InteractionGrid): accumulated, forgotten
+  // log-likelihood per cell, and the normalised posterior with its summaries.
+  std::vector<double> log_lik;
+  std::vector<double> post;
+  std::array<double, kTheta> theta_mean{};  // posterior means (within-cell spread included)
+  std::array<double, kTheta> theta_var{};
+  double grid_dominance_mean = 0;  // moments of sum_k c_k P_k over the grid posterior
+  double grid_dominance_var = 0;
+  double p_interacting = 0;  // posterior probability that neighbours change the velocity now
   Rng rng{0};
   std::array<int, kP> informative{};
   std::uint64_t orca_evaluations = 0;
@@ -74,9 +79,30 @@ struct Filter {
   std::vector<Candidate> candidates;
   std::vector<sim::OrcaNeighbor> neighbours;
   std::vector<float> candidate_dist;
-  std::vector<double> particle_x, particle_y;
   std::vector<double> prev;  // members' positions before the prediction (2 each)
   std::vector<double> dz;
+  std::vector<double> step_qx, step_qy;  // predicted position per (set, horizon, radius)
+  std::vector<unsigned char> deviates;   // per (neighbour set, horizon, radius)
+  std::vector<std::size_t> set_sizes;    // distinct neighbour-set sizes of this step
+  std::vector<std::size_t> set_of_cell;  // per (distance cell, max-neighbour cell)
+};
+
+/// One axis of the interaction grid: cells [lo, hi] with the value ORCA is run with (the centre;
+/// for max neighbours the rounded centre of an integer range), the prior mean inside the cell,
+/// the prior mass of each cell (uniform prior) and the variance of the uniform prior inside it.
+struct GridAxis {
+  std::vector<double> lo, hi, rep, mid, mass, within_var;
+  std::size_t size() const { return rep.size(); }
+};
+
+/// The deterministic grid over (neighbour distance, max neighbours, planning horizon, radius).
+struct InteractionGrid {
+  std::array<GridAxis, kTheta> axes;
+  std::vector<double> log_prior;  // per cell
+  std::size_t cells = 0;
+  std::size_t index(std::size_t i, std::size_t j, std::size_t a, std::size_t b) const {
+    return ((i * axes[1].size() + j) * axes[2].size() + a) * axes[3].size() + b;
+  }
 };
 
 // Linear form of the model on study-box-clamped parameters: d = c0 + sum c_k P_k, then [0, 1].
@@ -115,31 +141,39 @@ class FilterEngine {
  private:
   double* kin(Filter& f, std::size_t i) const { return f.x.data() + i * kKin; }
   const double* kin(const Filter& f, std::size_t i) const { return f.x.data() + i * kKin; }
-  double* par(Filter& f, std::size_t j) const { return f.theta.data() + j * kTheta; }
   double reflect(std::size_t k, double u) const;
   sim::AgentSettings agent_settings(const double* theta) const;
-  std::array<double, kTheta> theta_mean(const Filter& f) const;
   void gather_neighbours(Filter& f, const Snapshot& snap, const SpatialGrid& grid,
                          std::uint32_t self) const;
   void initialise_state(Filter& f, const Sighting& seen) const;
-  void refresh_parameters(Filter& f) const;
+  void build_grid();
+  void summarise_grid(Filter& f) const;
+  // Predicts every (neighbour set, horizon, radius) and fills f.step_log_lik / f.deviates;
+  // returns whether any prediction differs from free walking.
+  bool predict_grid(Filter& f, sim::Vec2 position, sim::Vec2 velocity, sim::Vec2 pref,
+                    double dt_s) const;
+  // Adds the step's log-likelihood (evidence) to every cell after forgetting, then
+  // summarise_grid.
+  void update_grid(Filter& f, const Sighting* seen, double dt_s, double pred_var) const;
   // Advances the ORCA model over dt_s from (position, velocity); returns the end position.
   sim::Vec2 integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2 position,
                       sim::Vec2 velocity, sim::Vec2 pref, double dt_s, std::size_t within,
                       sim::Vec2* end_velocity, bool* interacted, float* deviation = nullptr) const;
   void predict_and_update(Filter& f, const Sighting& seen) const;
-  void update_kinematics(Filter& f, const Sighting& seen, bool standing) const;
+  /// `speed_information` in [0, 1]: how much the step may inform the preferred speed and
+  /// direction (0 standing; 1 - p_interacting walking).
+  void update_kinematics(Filter& f, const Sighting& seen, double speed_information) const;
   bool standing_step(Filter& f, const Sighting& seen, double dt_s, double scale) const;
   void remember_speed(Filter& f, double time_s) const;
   void restore_speed_before_stop(Filter& f, double time_s) const;
-  void weigh_and_resample(Filter& f, const Sighting& seen, double dt_s, double pred_var) const;
   void relax_speed(Filter& f, double dt_s) const;
 
   regression::Model model_;
   EstimatorSettings s_;
   DominanceForm form_;
-  std::size_t mk_, mp_;
+  std::size_t mk_;
   MotionParameters prior_sd_{};
+  InteractionGrid grid_;
 };
 
 }  // namespace pdm::identify::detail

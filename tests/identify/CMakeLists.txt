@@ -1,2 +1,2 @@
 pdm_add_test(identify SOURCES tracks_test.cpp estimator_test.cpp validation_test.cpp
-  tracker_test.cpp DEPS pdm::identify pdm::sim)
+  tracker_test.cpp families_test.cpp DEPS pdm::identify pdm::sim)

@@ -36,6 +36,14 @@ TEST(Estimator, LoneWalkerGivesSpeedAndFlagsInteractionParametersUnidentifiable)
     EXPECT_EQ(e.parameters[k].identifiability, Identifiability::none) << k;
     EXPECT_EQ(e.parameters[k].informative_steps, 0) << k;
     EXPECT_GT(e.parameters[k].sd, 0.7 * e.parameters[k].prior_sd) << k;
+    // The posterior is the prior: uniform over the study box (its mean and 5/95 % quantiles).
+    const double lo = settings.prior.min[k], hi = settings.prior.max[k];
+    EXPECT_NEAR(e.parameters[k].mean, 0.5 * (lo + hi), 1e-9) << k;
+    if (k != 1) {
+      EXPECT_NEAR(e.parameters[k].sd, e.parameters[k].prior_sd, 1e-9) << k;
+      EXPECT_NEAR(e.parameters[k].low, lo + 0.05 * (hi - lo), 1e-9) << k;
+      EXPECT_NEAR(e.parameters[k].high, lo + 0.95 * (hi - lo), 1e-9) << k;
+    }
   }
   // The dominance interval then reflects the horizon prior: wide.
   EXPECT_GT(e.dominance_high - e.dominance_low, 0.3);
@@ -140,6 +148,15 @@ TEST(Estimator, RejectsInvalidSettings) {
   EXPECT_THROW(identify_tracks(crowd.tracks, regression::paper_model(), bad), InputError);
   bad = {};
   bad.measurement_noise_m = 0;
+  EXPECT_THROW(identify_tracks(crowd.tracks, regression::paper_model(), bad), InputError);
+  bad = {};
+  bad.horizon_cells = 0;
+  EXPECT_THROW(identify_tracks(crowd.tracks, regression::paper_model(), bad), InputError);
+  bad = {};
+  bad.evidence_weight = 0;
+  EXPECT_THROW(identify_tracks(crowd.tracks, regression::paper_model(), bad), InputError);
+  bad = {};
+  bad.model_error_dof = -1;
   EXPECT_THROW(identify_tracks(crowd.tracks, regression::paper_model(), bad), InputError);
 }
 

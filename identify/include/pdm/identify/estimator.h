@@ -6,15 +6,15 @@
 //  * Kinematics and preferred speed: an ensemble adjustment Kalman filter (serial EAKF, no
 //    perturbed observations) over [position, velocity, preferred direction, preferred speed].
 //    Its members walk at their preferred velocity (a random-walk direction); the walking speed
-//    identifies the preferred speed. (orca_kinematics: they also move with ORCA among the
-//    neighbours when the particles say that neighbours matter, as in the first version.)
+//    identifies the preferred speed, as far as the walker is not held back by neighbours (the
+//    gains into the preferred velocity are scaled by 1 - P(interacting)).
 //  * Interaction parameters (neighbour distance, max neighbours, planning horizon, radius): a
-//    regularised particle filter. Each particle predicts the next position from the EAKF's mean
-//    state with its own parameters; weights come from the observed position and are forgotten
-//    with time constant window_s (a sliding window of evidence); resampling with kernel jitter.
-//    Evidence only counts at steps where some particle's ORCA solution deviates from its
-//    preferred velocity; neighbour distance and max neighbours are "informative" only when the
-//    particles' neighbour sets differ or get truncated.
+//    deterministic grid posterior over the study box. Neighbour distance and max neighbours act
+//    through the neighbour set only, so each step predicts every distinct neighbour set once per
+//    (horizon, radius) cell from the EAKF's mean state; a tempered Student-t likelihood of the
+//    observed position (an explicit model-error term) is added to each cell, forgotten with time
+//    constant window_s. Evidence only counts at steps where some prediction deviates from free
+//    walking, so a pedestrian who met nobody keeps the prior.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -50,18 +50,31 @@ struct ParameterPrior {
 };
 
 struct EstimatorSettings {
-  int kinematic_members = 12;         ///< EAKF members per pedestrian
-  int parameter_particles = 20;       ///< interaction-parameter particles per pedestrian
+  int kinematic_members = 12;  ///< EAKF members per pedestrian
+  /// Not used by the grid posterior (kept for callers that set it, e.g. `pdm identify
+  /// --particles`; the grid sizes below replace it). Must be >= 4 as before.
+  int parameter_particles = 20;
+  /// Cells of the deterministic interaction-parameter grid per axis (equal prior mass each;
+  /// max neighbours uses fixed integer ranges 1, 2, 3-4, 5-7, 8-12, 13-20, 21-30, 31-40).
+  int neighbour_distance_cells = 5;
+  int horizon_cells = 10;
+  int radius_cells = 5;
+  /// Student-t degrees of freedom of the position likelihood (heavy tails: a step the model
+  /// cannot explain costs each cell at most logarithmically; 0 = Gaussian).
+  double model_error_dof = 4.0;
+  /// Power of each step's likelihood (tempering, in (0, 1]): ORCA's errors on real or noisy
+  /// tracks are correlated from step to step, so a step carries less than one independent
+  /// step's evidence.
+  double evidence_weight = 0.07;
   double measurement_noise_m = 0.1;   ///< sigma of the observed positions
   double velocity_noise_mps = 0.12;   ///< process noise on velocity per annotation step
   double position_noise_m = 0.02;     ///< process noise on position per annotation step
   double direction_noise_rad = 0.08;  ///< random walk of the preferred direction per step
   double window_s = 20.0;             ///< evidence memory (forgetting time constant)
-  double model_error_m = 0.2;         ///< ORCA-vs-walker prediction error per step (likelihood)
+  double model_error_m = 0.2;  ///< scale of the ORCA-vs-walker prediction error per 0.4 s step
   double interaction_threshold_mps = 0.1;  ///< ORCA deviation that counts as "interacting"
-  double jitter = 0.25;           ///< kernel width after resampling (fraction of the spread)
-  float max_speed_mps = 2.5F;     ///< ORCA speed cap (a scenario setting, not estimated)
-  double model_step_s = 0.4;      ///< longest ORCA step; longer intervals are sub-stepped
+  float max_speed_mps = 2.5F;              ///< ORCA speed cap (a scenario setting, not estimated)
+  double model_step_s = 0.4;               ///< longest ORCA step; longer intervals are sub-stepped
   double identified_ratio = 0.7;  ///< posterior/prior sd below this (with evidence) = identified
   int min_informative_steps = 3;  ///< steps with evidence needed before "identified"
   std::uint64_t seed = 1;         ///< per pedestrian stream = hash(seed, id)
@@ -93,6 +106,8 @@ std::string_view identifiability_name(Identifiability value);
 struct ParameterEstimate {
   double mean = 0;      ///< posterior mean (parameter units)
   double sd = 0;        ///< posterior standard deviation
+  double low = 0;       ///< 5 % posterior quantile
+  double high = 0;      ///< 95 % posterior quantile
   double prior_sd = 0;  ///< the prior's standard deviation, for comparison
   int informative_steps = 0;
   Identifiability identifiability = Identifiability::none;
