@@ -513,9 +513,8 @@ bool FilterEngine::standing_step(Filter& f, const Sighting& seen, double dt_s, d
   // velocity, or standing still (what a goal-directed agent does once at its goal, and what
   // waiting people do). Each mode's one-step prediction of the observed position is Gaussian:
   // walking = the members' predicted positions, standing = their previous positions plus
-  // position noise; the measurement noise is added to both. (A third, decelerating mode with the
-  // velocity decaying over RVO2's 1 s goal rule was tried: no better here, and at sigma 0.15 m
-  // it took ORCA slow-downs for arrivals; docs/identify.md.)
+  // position noise; the measurement noise is added to both (docs/experiments.md measures a
+  // third, decelerating mode).
   const double n = static_cast<double>(mk_);
   const double r = s_.measurement_noise_m * s_.measurement_noise_m;
   auto log_likelihood = [&](auto&& position, double extra_var) {

@@ -17,7 +17,7 @@ namespace pdm::identify::detail {
 inline constexpr std::size_t kP = kMotionParameterCount;
 // EAKF state: position, velocity, preferred direction, preferred speed.
 inline constexpr std::size_t kPx = 0, kPy = 1, kVx = 2, kVy = 3, kDir = 4, kSpeed = 5, kKin = 6;
-// Particle: neighbour distance, max neighbours, planning horizon, radius.
+// Interaction parameters: neighbour distance, max neighbours, planning horizon, radius.
 inline constexpr std::size_t kTheta = 4;
 inline constexpr std::size_t kMaxCandidates = 40;  // the support's largest max_neighbors
 inline constexpr std::size_t kSpeedHistory = 16;   // walking steps remembered (>= 1.5 s at 0.1 s)

@@ -52,7 +52,7 @@ struct ParameterPrior {
 struct EstimatorSettings {
   int kinematic_members = 12;  ///< EAKF members per pedestrian
   /// Not used by the grid posterior (kept for callers that set it, e.g. `pdm identify
-  /// --particles`; the grid sizes below replace it). Must be >= 4 as before.
+  /// --particles`; the grid sizes below replace it). Must be >= 4.
   int parameter_particles = 20;
   /// Cells of the deterministic interaction-parameter grid per axis (equal prior mass each;
   /// max neighbours uses fixed integer ranges 1, 2, 3-4, 5-7, 8-12, 13-20, 21-30, 31-40).
@@ -83,15 +83,15 @@ struct EstimatorSettings {
   ParameterPrior prior;
   /// Walking/standing switching model: a pedestrian who stands still (arrived at a goal,
   /// waiting) is tracked with zero velocity, and those steps inform neither the preferred speed
-  /// and direction nor the interaction parameters. false: always the walker (session 2).
+  /// and direction nor the interaction parameters. false: always the walker.
   bool standing_mode = true;
   /// On a walking -> standing change the preferred speed is taken back to its value this long
   /// before the first standing step (undoes the slow-down before a stop; 0 = not at all).
   double stop_lookback_s = 1.5;
   double mode_change_s = 10.0;  ///< mean time between walking/standing changes (switch prior)
-  /// false (default): the EAKF members walk at their preferred velocity and the particles alone
-  /// carry the ORCA interactions; true: the members also move with ORCA among the neighbours
-  /// when the particles say that neighbours change the velocity now (the first version).
+  /// false (default): the EAKF members walk at their preferred velocity and the grid alone
+  /// carries the ORCA interactions; true: the members also move with ORCA among the neighbours
+  /// (posterior-mean settings) when the grid says that neighbours change the velocity.
   bool orca_kinematics = false;
 };
 
