@@ -1,48 +1,18 @@
 #include "pdm/identify/estimator.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numeric>
+#include <string>
+#include <utility>
 
+#include "filter.h"
 #include "pdm/common/error.h"
-#include "pdm/common/progress.h"
-#include "pdm/common/random.h"
 #include "pdm/sim/orca.h"
-#include "spatial_index.h"
 
 namespace pdm::identify {
+namespace detail {
 namespace {
-
-constexpr std::size_t kP = kMotionParameterCount;
-// EAKF state: position, velocity, preferred direction, preferred speed.
-constexpr std::size_t kPx = 0, kPy = 1, kVx = 2, kVy = 3, kDir = 4, kSpeed = 5, kKin = 6;
-// Particle: neighbour distance, max neighbours, planning horizon, radius.
-constexpr std::size_t kTheta = 4;
-constexpr std::size_t kMaxCandidates = 40;  // the support's largest max_neighbors
-constexpr std::size_t kSpeedHistory = 16;   // walking steps remembered (>= 1.5 s at 0.1 s)
-
-// SplitMix64: a counter-style generator (pdm::mix64 is its output function); draws are built
-// from raw 64-bit integers.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    const std::uint64_t z = state_;
-    state_ += 0x9E3779B97F4A7C15ULL;
-    return mix64(z);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double normal() {
-    // Box-Muller; u1 in (0, 1].
-    const double u1 = 1.0 - uniform();
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-  }
-
- private:
-  std::uint64_t state_;
-};
 
 std::uint64_t stream_seed(std::uint64_t seed, std::int64_t id) {
   Rng mix(seed ^ (static_cast<std::uint64_t>(id) * 0xD1B54A32D192ED03ULL));
@@ -50,190 +20,366 @@ std::uint64_t stream_seed(std::uint64_t seed, std::int64_t id) {
   return mix.next();
 }
 
-// Linear form of the model on study-box-clamped parameters: d = c0 + sum c_k P_k, then [0, 1].
-struct DominanceForm {
-  double c0 = 0;
-  std::array<float, kP> c{};
-  std::array<float, kP> lo{}, hi{};
-
-  explicit DominanceForm(const regression::Model& model) {
-    c0 = model.coefficients.intercept;
-    for (std::size_t k = 0; k < kP; ++k) {
-      const double hr = model.half_ranges[k];
-      c[k] = static_cast<float>(model.coefficients.d[k] / hr);
-      c0 -= model.coefficients.d[k] * model.defaults[k] / hr;
-      lo[k] = static_cast<float>(kMotionParameters[k].min);
-      hi[k] = static_cast<float>(kMotionParameters[k].max);
-    }
+void validate(const EstimatorSettings& settings) {
+  if (settings.kinematic_members < 4 || settings.parameter_particles < 4)
+    throw InputError("ensemble: expected at least 4 kinematic members and 4 parameter particles");
+  if (!(settings.measurement_noise_m > 0))
+    throw InputError("measurement noise: expected a value > 0 m");
+  if (!(settings.window_s > 0)) throw InputError("window: expected a value > 0 s");
+  if (!(settings.model_step_s > 0)) throw InputError("model step: expected a value > 0 s");
+  if (settings.threads < 1) throw InputError("threads: expected at least 1");
+  if (!(settings.mode_change_s > 0)) throw InputError("mode change: expected a time > 0 s");
+  if (!(settings.stop_lookback_s >= 0)) throw InputError("stop look-back: expected a time >= 0 s");
+  if (settings.neighbour_distance_cells < 1 || settings.horizon_cells < 1 ||
+      settings.radius_cells < 1 || settings.neighbour_distance_cells > 64 ||
+      settings.horizon_cells > 64 || settings.radius_cells > 64)
+    throw InputError("grid: expected 1 to 64 cells per axis");
+  if (!(settings.model_error_dof >= 0))
+    throw InputError("model error: expected degrees of freedom >= 0 (0 = Gaussian)");
+  if (!(settings.model_error_m >= 0)) throw InputError("model error: expected a value >= 0 m");
+  if (!(settings.evidence_weight > 0 && settings.evidence_weight <= 1))
+    throw InputError("evidence weight: expected a value in (0, 1]");
+  for (std::size_t k = 0; k < kP; ++k) {
+    if (!(settings.support.min[k] < settings.support.max[k]) || !(settings.support.min[k] > 0))
+      throw InputError(std::string(kMotionParameters[k].key) +
+                       ": support must satisfy 0 < min < max");
+    if (!(settings.prior.min[k] < settings.prior.max[k]) ||
+        settings.prior.min[k] < settings.support.min[k] ||
+        settings.prior.max[k] > settings.support.max[k])
+      throw InputError(std::string(kMotionParameters[k].key) +
+                       ": prior must satisfy support min <= min < max <= support max");
   }
-};
-
-struct Snapshot {
-  std::vector<double> xs, ys;
-  std::vector<float> vx, vy, radius;
-  std::vector<std::uint32_t> track;          // snapshot entry -> track index
-  std::vector<std::int64_t> entry_of_track;  // track index -> entry or -1
-};
-
-struct Filter {
-  std::size_t track = 0;
-  std::size_t next_point = 0;  // next unconsumed point of the track
-  bool state_ready = false;    // velocity and direction set (after the second observation)
-  std::vector<double> x;       // EAKF members x kKin, row-major
-  std::vector<double> theta;   // particles x kTheta, row-major (parameter units)
-  std::vector<double> log_w;   // per particle
-  std::vector<double> w;       // normalised weights
-  std::vector<float> p;        // kP x particles (SoA): particle parameters + paired speed
-  Rng rng{0};
-  std::array<int, kP> informative{};
-  std::uint64_t orca_evaluations = 0;
-  double last_x = 0, last_y = 0;
-  double p_standing = 0;  // posterior probability of the standing mode
-  bool standing = false;  // the last observed step was a standing one
-  // The members' preferred speeds after recent walking steps (ring of kSpeedHistory entries),
-  // to undo the deceleration before a stop (see step_track).
-  std::vector<double> speed_history, speed_history_t;
-  std::size_t speed_history_next = 0;
-  // Per-step scratch.
-  std::vector<detail::Candidate> candidates;
-  std::vector<sim::OrcaNeighbor> neighbours;
-  std::vector<float> candidate_dist;
-  std::vector<double> particle_x, particle_y;
-  std::vector<double> prev;  // members' positions before the prediction (2 each)
-};
-
-void normalise_weights(Filter& f);
-
-class Estimator {
- public:
-  Estimator(const TrackSet& tracks, const regression::Model& model, const EstimatorSettings& s)
-      : tracks_(tracks),
-        model_(model),
-        s_(s),
-        form_(model),
-        mk_(static_cast<std::size_t>(s.kinematic_members)),
-        mp_(static_cast<std::size_t>(s.parameter_particles)) {
-    for (std::size_t k = 0; k < kP; ++k)
-      prior_sd_[k] = (s.prior.max[k] - s.prior.min[k]) / std::sqrt(12.0);
-  }
-
-  IdentifyResult run(Progress* progress);
-
- private:
-  double* kin(Filter& f, std::size_t i) const { return f.x.data() + i * kKin; }
-  const double* kin(const Filter& f, std::size_t i) const { return f.x.data() + i * kKin; }
-  double* par(Filter& f, std::size_t j) const { return f.theta.data() + j * kTheta; }
-  double reflect(std::size_t k, double u) const {
-    const double lo = s_.support.min[k], hi = s_.support.max[k];
-    if (u < lo) u = 2 * lo - u;
-    if (u > hi) u = 2 * hi - u;
-    return std::clamp(u, lo, hi);
-  }
-  sim::AgentSettings agent_settings(const double* theta) const {
-    sim::AgentSettings a;
-    a.neighbor_dist_m = static_cast<float>(theta[0]);
-    a.max_neighbors =
-        std::clamp(static_cast<int>(std::lround(theta[1])), 1, static_cast<int>(kMaxCandidates));
-    a.time_horizon_s = static_cast<float>(theta[2]);
-    a.radius_m = static_cast<float>(theta[3]);
-    a.max_speed_mps = s_.max_speed_mps;
-    return a;
-  }
-  std::array<double, kTheta> theta_mean(const Filter& f) const {
-    std::array<double, kTheta> m{};
-    for (std::size_t j = 0; j < mp_; ++j)
-      for (std::size_t k = 0; k < kTheta; ++k)
-        m[k] += f.w[j] * f.theta[j * kTheta + k];
-    return m;
-  }
-  void start(Filter& f, const TrackPoint& point);
-  void initialise_state(Filter& f, const TrackPoint& point, double dt_s);
-  void refresh_parameters(Filter& f) const;
-  // Advances the ORCA model over dt_s from (position, velocity); returns the end position.
-  sim::Vec2 integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2 position,
-                      sim::Vec2 velocity, sim::Vec2 pref, double dt_s, std::size_t within,
-                      sim::Vec2* end_velocity, bool* interacted, float* deviation = nullptr);
-  void step_track(Filter& f, std::size_t frame);
-  void update_kinematics(Filter& f, const TrackPoint& point, bool standing);
-  bool standing_step(Filter& f, const TrackPoint& point, double dt_s, double scale) const;
-  void remember_speed(Filter& f, double time_s) const;
-  void restore_speed_before_stop(Filter& f, double time_s) const;
-  void weigh_and_resample(Filter& f, const TrackPoint& point, double dt_s, double pred_var);
-  void relax_speed(Filter& f, double dt_s) const;
-  std::pair<double, double> dominance_moments(const Filter& f) const;
-  PedestrianEstimate summarise(const Filter& f) const;
-
-  const TrackSet& tracks_;
-  const regression::Model& model_;
-  const EstimatorSettings& s_;
-  DominanceForm form_;
-  std::size_t mk_, mp_;
-  MotionParameters prior_sd_{};
-  std::vector<Filter> filters_;
-};
-
-void Estimator::start(Filter& f, const TrackPoint& point) {
-  f.x.assign(mk_ * kKin, 0.0);
-  f.theta.assign(mp_ * kTheta, 0.0);
-  f.log_w.assign(mp_, 0.0);
-  f.w.assign(mp_, 1.0 / static_cast<double>(mp_));
-  f.p.assign(kP * mp_, 0.0F);
-  f.rng = Rng(stream_seed(s_.seed, tracks_.tracks[f.track].id));
-  // Latin-hypercube draws of the uniform prior over the support: one stratum per member,
-  // shuffled per parameter, jittered inside the stratum.
-  auto stratified = [&](std::size_t count, std::size_t k, auto&& store) {
-    std::vector<std::size_t> order(count);
-    std::iota(order.begin(), order.end(), 0);
-    for (std::size_t i = count - 1; i > 0; --i)
-      std::swap(order[i], order[static_cast<std::size_t>(f.rng.next() % (i + 1))]);
-    for (std::size_t i = 0; i < count; ++i) {
-      const double q = (static_cast<double>(order[i]) + 0.05 + 0.9 * f.rng.uniform()) /
-                       static_cast<double>(count);
-      store(i, s_.prior.min[k] + (s_.prior.max[k] - s_.prior.min[k]) * q);
-    }
-  };
-  for (std::size_t k = 0; k < kTheta; ++k)
-    stratified(mp_, k, [&](std::size_t j, double v) { par(f, j)[k] = v; });
-  stratified(mk_, 4, [&](std::size_t i, double v) { kin(f, i)[kSpeed] = v; });
-  for (std::size_t i = 0; i < mk_; ++i) {
-    kin(f, i)[kPx] = point.x_m;
-    kin(f, i)[kPy] = point.y_m;
-  }
-  f.last_x = point.x_m;
-  f.last_y = point.y_m;
-  refresh_parameters(f);
 }
 
-void Estimator::initialise_state(Filter& f, const TrackPoint& point, double dt_s) {
-  const double vx = (point.x_m - f.last_x) / dt_s, vy = (point.y_m - f.last_y) / dt_s;
+}  // namespace
+
+double Rng::normal() {
+  // Box-Muller; u1 in (0, 1].
+  const double u1 = 1.0 - uniform();
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+}
+
+DominanceForm::DominanceForm(const regression::Model& model) {
+  c0 = model.coefficients.intercept;
+  for (std::size_t k = 0; k < kP; ++k) {
+    const double hr = model.half_ranges[k];
+    c[k] = static_cast<float>(model.coefficients.d[k] / hr);
+    c0 -= model.coefficients.d[k] * model.defaults[k] / hr;
+    lo[k] = static_cast<float>(kMotionParameters[k].min);
+    hi[k] = static_cast<float>(kMotionParameters[k].max);
+  }
+}
+
+FilterEngine::FilterEngine(regression::Model model, const EstimatorSettings& settings)
+    : model_(std::move(model)),
+      s_(settings),
+      form_(model_),
+      mk_(static_cast<std::size_t>(std::max(0, settings.kinematic_members))) {
+  validate(s_);
+  for (std::size_t k = 0; k < kP; ++k)
+    prior_sd_[k] = (s_.prior.max[k] - s_.prior.min[k]) / std::sqrt(12.0);
+  build_grid();
+}
+
+void FilterEngine::build_grid() {
+  // Continuous axes: equal-width cells over the prior's range (equal prior mass).
+  auto continuous = [&](std::size_t k, int cells) {
+    GridAxis& axis = grid_.axes[k];
+    const double lo = s_.prior.min[k], width = (s_.prior.max[k] - lo) / cells;
+    for (int c = 0; c < cells; ++c) {
+      axis.lo.push_back(lo + c * width);
+      axis.hi.push_back(lo + (c + 1) * width);
+      axis.rep.push_back(lo + (c + 0.5) * width);
+      axis.mid.push_back(axis.rep.back());
+      axis.mass.push_back(1.0 / cells);
+      axis.within_var.push_back(width * width / 12.0);
+    }
+  };
+  continuous(0, s_.neighbour_distance_cells);
+  continuous(2, s_.horizon_cells);
+  continuous(3, s_.radius_cells);
+  // Max neighbours: integer ranges, finer where one more neighbour changes the most.
+  GridAxis& mn = grid_.axes[1];
+  const int first = static_cast<int>(std::lround(s_.prior.min[1]));
+  const int last = static_cast<int>(std::lround(s_.prior.max[1]));
+  static constexpr int kStarts[] = {1, 2, 3, 5, 8, 13, 21, 31, 41, 61, 1 << 30};
+  const double count = last - first + 1;
+  for (std::size_t c = 0; c + 1 < std::size(kStarts); ++c) {
+    const int a = std::max(first, kStarts[c]), b = std::min(last, kStarts[c + 1] - 1);
+    if (a > b) continue;
+    const double n = b - a + 1;
+    mn.lo.push_back(a);
+    mn.hi.push_back(b);
+    mn.rep.push_back(std::round(0.5 * (a + b)));
+    mn.mid.push_back(0.5 * (a + b));
+    mn.mass.push_back(n / count);
+    mn.within_var.push_back((n * n - 1.0) / 12.0);
+  }
+  const auto& ax = grid_.axes;
+  grid_.cells = ax[0].size() * ax[1].size() * ax[2].size() * ax[3].size();
+  grid_.log_prior.resize(grid_.cells);
+  for (std::size_t i = 0; i < ax[0].size(); ++i)
+    for (std::size_t j = 0; j < ax[1].size(); ++j)
+      for (std::size_t a = 0; a < ax[2].size(); ++a)
+        for (std::size_t b = 0; b < ax[3].size(); ++b)
+          grid_.log_prior[grid_.index(i, j, a, b)] =
+              std::log(ax[0].mass[i] * ax[1].mass[j] * ax[2].mass[a] * ax[3].mass[b]);
+}
+
+double FilterEngine::reflect(std::size_t k, double u) const {
+  const double lo = s_.support.min[k], hi = s_.support.max[k];
+  if (u < lo) u = 2 * lo - u;
+  if (u > hi) u = 2 * hi - u;
+  return std::clamp(u, lo, hi);
+}
+
+sim::AgentSettings FilterEngine::agent_settings(const double* theta) const {
+  sim::AgentSettings a;
+  a.neighbor_dist_m = static_cast<float>(theta[0]);
+  a.max_neighbors =
+      std::clamp(static_cast<int>(std::lround(theta[1])), 1, static_cast<int>(kMaxCandidates));
+  a.time_horizon_s = static_cast<float>(theta[2]);
+  a.radius_m = static_cast<float>(theta[3]);
+  a.max_speed_mps = s_.max_speed_mps;
+  return a;
+}
+
+void FilterEngine::gather_neighbours(Filter& f, const Snapshot& snap, const SpatialGrid& grid,
+                                     std::uint32_t self) const {
+  // Neighbour candidates: nearest first, within the grid's largest neighbour distance, around
+  // the pedestrian's snapshot position (its own state when it was not in the snapshot).
+  const double max_nd = grid_.axes[0].rep.back();
+  double cx = 0, cy = 0;
+  if (self != kNoEntry) {
+    cx = snap.xs[self], cy = snap.ys[self];
+  } else {
+    for (std::size_t i = 0; i < mk_; ++i)
+      cx += kin(f, i)[kPx], cy += kin(f, i)[kPy];
+    cx /= static_cast<double>(mk_), cy /= static_cast<double>(mk_);
+  }
+  grid.query(cx, cy, max_nd, self, kMaxCandidates, f.candidates);
+  f.neighbours.clear();
+  f.candidate_dist.clear();
+  for (const auto& c : f.candidates) {
+    f.neighbours.push_back(
+        {{static_cast<float>(snap.xs[c.index]), static_cast<float>(snap.ys[c.index])},
+         {snap.vx[c.index], snap.vy[c.index]},
+         snap.radius[c.index]});
+    f.candidate_dist.push_back(c.dist_sq);
+  }
+}
+
+void FilterEngine::add_to_snapshot(const Filter& f, Snapshot& snap) const {
+  double px = 0, py = 0, vx = 0, vy = 0, r = 0;
+  if (f.state_ready) {
+    for (std::size_t i = 0; i < mk_; ++i) {
+      const double* x = kin(f, i);
+      px += x[kPx], py += x[kPy], vx += x[kVx], vy += x[kVy];
+    }
+    px /= static_cast<double>(mk_), py /= static_cast<double>(mk_);
+    vx /= static_cast<double>(mk_), vy /= static_cast<double>(mk_);
+  } else {
+    px = f.last_x, py = f.last_y;
+  }
+  r = f.theta_mean[3];
+  snap.xs.push_back(px), snap.ys.push_back(py);
+  snap.vx.push_back(static_cast<float>(vx)), snap.vy.push_back(static_cast<float>(vy));
+  snap.radius.push_back(static_cast<float>(r));
+}
+
+Filter FilterEngine::start(std::int64_t id, const Sighting& seen) const {
+  Filter f;
+  f.id = id;
+  f.first_time_s = f.last_time_s = seen.time_s;
+  f.frames_seen = 1;
+  f.x.assign(mk_ * kKin, 0.0);
+  f.log_lik.assign(grid_.cells, 0.0);
+  f.rng = Rng(stream_seed(s_.seed, id));
+  // Latin-hypercube draws of the preferred-speed prior: one stratum per member, shuffled,
+  // jittered inside the stratum.
+  std::vector<std::size_t> order(mk_);
+  std::iota(order.begin(), order.end(), 0);
+  for (std::size_t i = mk_ - 1; i > 0; --i)
+    std::swap(order[i], order[static_cast<std::size_t>(f.rng.next() % (i + 1))]);
+  for (std::size_t i = 0; i < mk_; ++i) {
+    const double q =
+        (static_cast<double>(order[i]) + 0.05 + 0.9 * f.rng.uniform()) / static_cast<double>(mk_);
+    kin(f, i)[kSpeed] = s_.prior.min[4] + (s_.prior.max[4] - s_.prior.min[4]) * q;
+    kin(f, i)[kPx] = seen.x_m;
+    kin(f, i)[kPy] = seen.y_m;
+  }
+  f.last_x = seen.x_m;
+  f.last_y = seen.y_m;
+  summarise_grid(f);
+  return f;
+}
+
+void FilterEngine::summarise_grid(Filter& f) const {
+  // Posterior = prior x exp(log-likelihood), normalised; per-axis means and variances (between
+  // cells plus the prior's spread inside a cell) and the moments of the linear dominance part.
+  const auto& ax = grid_.axes;
+  f.post.resize(grid_.cells);
+  double top = -1e300;
+  for (std::size_t c = 0; c < grid_.cells; ++c)
+    top = std::max(top, f.post[c] = grid_.log_prior[c] + f.log_lik[c]);
+  double total = 0;
+  for (auto& w : f.post)
+    total += (w = std::exp(w - top));
+  for (auto& w : f.post)
+    w /= total;
+  std::array<std::vector<double>, kTheta> marginal;
+  for (std::size_t k = 0; k < kTheta; ++k)
+    marginal[k].assign(ax[k].size(), 0.0);
+  double lin = 0, lin_sq = 0;
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < ax[0].size(); ++i)
+    for (std::size_t j = 0; j < ax[1].size(); ++j)
+      for (std::size_t a = 0; a < ax[2].size(); ++a)
+        for (std::size_t b = 0; b < ax[3].size(); ++b, ++c) {
+          const double w = f.post[c];
+          marginal[0][i] += w, marginal[1][j] += w, marginal[2][a] += w, marginal[3][b] += w;
+          const double l = form_.c[0] * ax[0].mid[i] + form_.c[1] * ax[1].mid[j] +
+                           form_.c[2] * ax[2].mid[a] + form_.c[3] * ax[3].mid[b];
+          lin += w * l;
+          lin_sq += w * l * l;
+        }
+  double within = 0;
+  for (std::size_t k = 0; k < kTheta; ++k) {
+    double m = 0, m2 = 0, wv = 0;
+    for (std::size_t i = 0; i < ax[k].size(); ++i) {
+      m += marginal[k][i] * ax[k].mid[i];
+      m2 += marginal[k][i] * ax[k].mid[i] * ax[k].mid[i];
+      wv += marginal[k][i] * ax[k].within_var[i];
+    }
+    f.theta_mean[k] = m;
+    f.theta_var[k] = std::max(0.0, m2 - m * m) + wv;
+    within += static_cast<double>(form_.c[k]) * form_.c[k] * wv;
+  }
+  f.grid_dominance_mean = lin;
+  f.grid_dominance_var = std::max(0.0, lin_sq - lin * lin) + within;
+}
+
+bool FilterEngine::predict_grid(Filter& f, sim::Vec2 position, sim::Vec2 velocity, sim::Vec2 pref,
+                                double dt_s) const {
+  // Neighbour distance and max neighbours act only through the neighbour set: the k nearest
+  // candidates, k = min(#within neighbour distance, max neighbours). The distinct k of this step
+  // are predicted once each for every (horizon, radius); every cell maps onto one of them.
+  const auto& ax = grid_.axes;
+  f.set_sizes.clear();
+  f.set_of_cell.resize(ax[0].size() * ax[1].size());
+  std::vector<std::size_t> within(ax[0].size());
+  for (std::size_t i = 0; i < ax[0].size(); ++i) {
+    const float nd = static_cast<float>(ax[0].rep[i]);
+    within[i] = static_cast<std::size_t>(
+        std::lower_bound(f.candidate_dist.begin(), f.candidate_dist.end(), nd * nd) -
+        f.candidate_dist.begin());
+    for (std::size_t j = 0; j < ax[1].size(); ++j)
+      f.set_sizes.push_back(std::min(within[i], static_cast<std::size_t>(ax[1].rep[j])));
+  }
+  std::vector<std::size_t> all = f.set_sizes;
+  std::sort(f.set_sizes.begin(), f.set_sizes.end());
+  f.set_sizes.erase(std::unique(f.set_sizes.begin(), f.set_sizes.end()), f.set_sizes.end());
+  for (std::size_t ij = 0; ij < all.size(); ++ij)
+    f.set_of_cell[ij] = static_cast<std::size_t>(
+        std::lower_bound(f.set_sizes.begin(), f.set_sizes.end(), all[ij]) - f.set_sizes.begin());
+  if (within.front() != within.back()) ++f.informative[0];
+  if (within.back() > static_cast<std::size_t>(ax[1].rep.front())) ++f.informative[1];
+  const std::size_t per_set = ax[2].size() * ax[3].size();
+  const std::size_t n = f.set_sizes.size() * per_set;
+  f.step_qx.resize(n), f.step_qy.resize(n), f.deviates.resize(n);
+  bool interacted = false;
+  for (std::size_t k = 0; k < f.set_sizes.size(); ++k)
+    for (std::size_t a = 0; a < ax[2].size(); ++a)
+      for (std::size_t b = 0; b < ax[3].size(); ++b) {
+        const std::size_t slot = (k * ax[2].size() + a) * ax[3].size() + b;
+        if (f.set_sizes[k] == 0 && (a > 0 || b > 0)) {  // free walking: one prediction
+          f.step_qx[slot] = f.step_qx[k * per_set], f.step_qy[slot] = f.step_qy[k * per_set];
+          f.deviates[slot] = f.deviates[k * per_set];
+          continue;
+        }
+        sim::AgentSettings s;
+        s.neighbor_dist_m = 1e9F;
+        s.max_neighbors = static_cast<int>(f.set_sizes[k]);
+        s.time_horizon_s = static_cast<float>(ax[2].rep[a]);
+        s.radius_m = static_cast<float>(ax[3].rep[b]);
+        s.max_speed_mps = s_.max_speed_mps;
+        bool moved = false;
+        float deviation = 0;
+        sim::Vec2 v;
+        const sim::Vec2 q =
+            integrate(f, s, position, velocity, pref, dt_s, f.set_sizes[k], &v, &moved, &deviation);
+        f.step_qx[slot] = q.x, f.step_qy[slot] = q.y;
+        f.deviates[slot] = deviation > s_.interaction_threshold_mps;
+        interacted = interacted || moved;
+      }
+  // Posterior probability (before this step's update) that neighbours change the velocity.
+  f.p_interacting = 0;
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < ax[0].size(); ++i)
+    for (std::size_t j = 0; j < ax[1].size(); ++j) {
+      const std::size_t base = f.set_of_cell[i * ax[1].size() + j] * per_set;
+      for (std::size_t ab = 0; ab < per_set; ++ab, ++c)
+        if (f.deviates[base + ab]) f.p_interacting += f.post[c];
+    }
+  return interacted;
+}
+
+void FilterEngine::update_grid(Filter& f, const Sighting* seen, double dt_s,
+                               double pred_var) const {
+  // Forgetting (the evidence window), then the step's Student-t log-likelihood of the observed
+  // position under each cell's prediction. The scale is sigma^2 + model error^2 (per 0.4 s) +
+  // the EAKF's predictive variance; heavy tails bound what one unexplained step can do.
+  const double forget = std::exp(-dt_s / s_.window_s);
+  for (auto& l : f.log_lik)
+    l *= forget;
+  if (seen) {
+    const auto& ax = grid_.axes;
+    const std::size_t per_set = ax[2].size() * ax[3].size();
+    const double model_var = s_.model_error_m * s_.model_error_m * dt_s / 0.4;
+    const double scale = s_.measurement_noise_m * s_.measurement_noise_m + model_var + pred_var;
+    const double nu = s_.model_error_dof;
+    std::vector<double> ll(f.step_qx.size());
+    for (std::size_t slot = 0; slot < ll.size(); ++slot) {
+      const double ex = seen->x_m - f.step_qx[slot], ey = seen->y_m - f.step_qy[slot];
+      const double r2 = (ex * ex + ey * ey) / scale;
+      ll[slot] =
+          s_.evidence_weight * (nu > 0 ? -0.5 * (nu + 2.0) * std::log1p(r2 / nu) : -0.5 * r2);
+    }
+    std::size_t c = 0;
+    for (std::size_t i = 0; i < ax[0].size(); ++i)
+      for (std::size_t j = 0; j < ax[1].size(); ++j) {
+        const double* base = ll.data() + f.set_of_cell[i * ax[1].size() + j] * per_set;
+        for (std::size_t ab = 0; ab < per_set; ++ab, ++c)
+          f.log_lik[c] += base[ab];
+      }
+  }
+  summarise_grid(f);
+}
+
+void FilterEngine::initialise_state(Filter& f, const Sighting& seen) const {
+  const double dt_s = seen.time_s - f.last_time_s;
+  const double vx = (seen.x_m - f.last_x) / dt_s, vy = (seen.y_m - f.last_y) / dt_s;
   const double sz = s_.measurement_noise_m;
   const double sv = std::sqrt(2.0) * sz / dt_s;
   const double dir = std::atan2(vy, vx);
   for (std::size_t i = 0; i < mk_; ++i) {
     double* x = kin(f, i);
-    x[kPx] = point.x_m + sz * f.rng.normal();
-    x[kPy] = point.y_m + sz * f.rng.normal();
+    x[kPx] = seen.x_m + sz * f.rng.normal();
+    x[kPy] = seen.y_m + sz * f.rng.normal();
     x[kVx] = vx + sv * f.rng.normal();
     x[kVy] = vy + sv * f.rng.normal();
     x[kDir] = dir + 0.15 * f.rng.normal();
   }
   f.state_ready = true;
-  f.last_x = point.x_m;
-  f.last_y = point.y_m;
+  f.last_x = seen.x_m;
+  f.last_y = seen.y_m;
 }
 
-void Estimator::refresh_parameters(Filter& f) const {
-  // Particle j is paired with EAKF member j mod mk for its preferred speed.
-  for (std::size_t j = 0; j < mp_; ++j) {
-    for (std::size_t k = 0; k < kTheta; ++k)
-      f.p[k * mp_ + j] = static_cast<float>(f.theta[j * kTheta + k]);
-    f.p[4 * mp_ + j] = static_cast<float>(f.x[(j % mk_) * kKin + kSpeed]);
-  }
-}
-
-sim::Vec2 Estimator::integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2 position,
-                               sim::Vec2 velocity, sim::Vec2 pref, double dt_s, std::size_t within,
-                               sim::Vec2* end_velocity, bool* interacted, float* deviation) {
+sim::Vec2 FilterEngine::integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2 position,
+                                  sim::Vec2 velocity, sim::Vec2 pref, double dt_s,
+                                  std::size_t within, sim::Vec2* end_velocity, bool* interacted,
+                                  float* deviation) const {
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt_s / s_.model_step_s - 1e-9)));
   const float h = static_cast<float>(dt_s / substeps);
   sim::OrcaAgent agent;
@@ -265,25 +411,24 @@ sim::Vec2 Estimator::integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2
   return position;
 }
 
-void Estimator::step_track(Filter& f, std::size_t frame) {
-  const Track& track = tracks_.tracks[f.track];
-  const double dt = tracks_.times_s[frame] - tracks_.times_s[frame - 1];
-  const bool observed =
-      f.next_point < track.points.size() && track.points[f.next_point].frame_index == frame;
+void FilterEngine::step(Filter& f, const Sighting& seen, const Snapshot& snap,
+                        const SpatialGrid& grid, std::uint32_t self) const {
+  f.path_m += std::hypot(seen.x_m - f.last_x, seen.y_m - f.last_y);
+  f.path_time_s += seen.time_s - f.last_time_s;
+  ++f.frames_seen;
   if (!f.state_ready) {
-    if (!observed) return;
-    const TrackPoint& prev = track.points[f.next_point - 1];
-    initialise_state(f, track.points[f.next_point],
-                     tracks_.times_s[frame] - tracks_.times_s[prev.frame_index]);
-    ++f.next_point;
+    initialise_state(f, seen);
+    f.last_time_s = seen.time_s;
     return;
   }
-  auto within_of = [&](float nd) {
-    return static_cast<std::size_t>(
-        std::lower_bound(f.candidate_dist.begin(), f.candidate_dist.end(), nd * nd) -
-        f.candidate_dist.begin());
-  };
-  // EAKF members: their own state and speed, the interaction parameters' posterior mean.
+  gather_neighbours(f, snap, grid, self);
+  predict_and_update(f, seen);
+  f.last_time_s = seen.time_s;
+}
+
+void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
+  const double dt = seen.time_s - f.last_time_s;
+  // The EAKF's mean state and preferred velocity: the starting point of every grid prediction.
   double mean_px = 0, mean_py = 0, mean_vx = 0, mean_vy = 0, mean_dir = 0, mean_speed = 0;
   for (std::size_t i = 0; i < mk_; ++i) {
     const double* x = kin(f, i);
@@ -292,43 +437,27 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
   }
   const double nk = static_cast<double>(mk_);
   mean_px /= nk, mean_py /= nk, mean_vx /= nk, mean_vy /= nk, mean_dir /= nk, mean_speed /= nk;
-  const auto theta_bar = theta_mean(f);
-  const sim::AgentSettings a_bar = agent_settings(theta_bar.data());
-  const std::size_t within_bar = within_of(a_bar.neighbor_dist_m);
   const double scale = std::sqrt(dt / 0.4);  // noise levels are given per 0.4 s
-  // Particles: the EAKF's mean state and speed, each particle's own interaction parameters.
   const sim::Vec2 pref_bar{static_cast<float>(mean_speed * std::cos(mean_dir)),
                            static_cast<float>(mean_speed * std::sin(mean_dir))};
-  bool interacted = false, truncated = false;
-  double p_interacting = 0;  // posterior probability that neighbours change the velocity
-  std::size_t min_count = kMaxCandidates + 1, max_count = 0;
-  f.particle_x.resize(mp_);
-  f.particle_y.resize(mp_);
-  for (std::size_t j = 0; j < mp_; ++j) {
-    const sim::AgentSettings a = agent_settings(par(f, j));
-    const std::size_t within = within_of(a.neighbor_dist_m);
-    min_count = std::min(min_count, within);
-    max_count = std::max(max_count, within);
-    if (within > static_cast<std::size_t>(a.max_neighbors)) truncated = true;
-    sim::Vec2 v;
-    float deviation = 0;
-    const sim::Vec2 q =
-        integrate(f, a, {float(mean_px), float(mean_py)}, {float(mean_vx), float(mean_vy)},
-                  pref_bar, dt, within, &v, &interacted, &deviation);
-    if (deviation > s_.interaction_threshold_mps) p_interacting += f.w[j];
-    f.particle_x[j] = q.x;
-    f.particle_y[j] = q.y;
-  }
+  const bool interacted = predict_grid(f, {float(mean_px), float(mean_py)},
+                                       {float(mean_vx), float(mean_vy)}, pref_bar, dt);
   // EAKF members walk at their preferred velocity (default): the walking speed then identifies
-  // the preferred speed, and ORCA (with interaction parameters that are still uncertain) does
-  // not pull it around; the particles above carry the interactions. With orca_kinematics the
-  // members move with ORCA among the neighbours when the particles say that neighbours matter
-  // now (the first version; measured worse for the preferred speed, docs/identify.md).
+  // the preferred speed, and ORCA with uncertain interaction parameters does not pull it around;
+  // the grid carries the interactions. With orca_kinematics the members move with ORCA among the
+  // neighbours (posterior-mean settings) when the grid says that neighbours matter now.
   bool unused = false;
+  const sim::AgentSettings a_bar = agent_settings(f.theta_mean.data());
+  const std::size_t within_bar =
+      f.p_interacting >= 0.5
+          ? static_cast<std::size_t>(
+                std::lower_bound(f.candidate_dist.begin(), f.candidate_dist.end(),
+                                 a_bar.neighbor_dist_m * a_bar.neighbor_dist_m) -
+                f.candidate_dist.begin())
+          : 0;
   f.prev.resize(2 * mk_);
   for (std::size_t i = 0; i < mk_; ++i)
     std::copy_n(kin(f, i) + kPx, 2, f.prev.data() + 2 * i);
-  const std::size_t within_eakf = p_interacting >= 0.5 ? within_bar : 0;
   const float vmax = s_.max_speed_mps;
   for (std::size_t i = 0; i < mk_; ++i) {
     double* x = kin(f, i);
@@ -338,7 +467,7 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
     sim::Vec2 v, q;
     if (s_.orca_kinematics) {
       q = integrate(f, a_bar, {float(x[kPx]), float(x[kPy])}, {float(x[kVx]), float(x[kVy])}, pref,
-                    dt, within_eakf, &v, &unused);
+                    dt, within_bar, &v, &unused);
     } else {
       v = sim::abs_sq(pref) > vmax * vmax ? sim::normalize(pref) * vmax : pref;
       q = sim::Vec2{float(x[kPx]), float(x[kPy])} + v * static_cast<float>(dt);
@@ -349,61 +478,43 @@ void Estimator::step_track(Filter& f, std::size_t frame) {
     x[kVy] = v.y + s_.velocity_noise_mps * scale * f.rng.normal();
     x[kDir] += s_.direction_noise_rad * scale * f.rng.normal();
   }
-  if (observed) {
-    const TrackPoint& point = track.points[f.next_point];
-    if (s_.standing_mode && standing_step(f, point, dt, scale)) {
-      // A pedestrian standing (arrived at a goal, waiting): the walker model does not apply, so
-      // the step says nothing about the preferred speed or direction, nor about the interaction
-      // parameters (the particles predict a walker). The position is still tracked.
-      if (!f.standing) restore_speed_before_stop(f, tracks_.times_s[frame]);
-      f.standing = true;
-      const double forget = std::exp(-dt / s_.window_s);
-      for (auto& lw : f.log_w)
-        lw *= forget;
-      normalise_weights(f);
-      update_kinematics(f, point, true);
-      ++f.next_point;
-      relax_speed(f, dt);
-      refresh_parameters(f);
-      return;
-    }
-    // Predictive position variance of the EAKF (per axis), for the particle likelihood.
-    double var = 0, px = 0, py = 0;
-    for (std::size_t i = 0; i < mk_; ++i)
-      px += kin(f, i)[kPx], py += kin(f, i)[kPy];
-    px /= nk, py /= nk;
-    for (std::size_t i = 0; i < mk_; ++i)
-      var += std::pow(kin(f, i)[kPx] - px, 2) + std::pow(kin(f, i)[kPy] - py, 2);
-    var /= 2 * (nk - 1);
-    if (interacted) {
-      weigh_and_resample(f, point, dt, var);
-      ++f.informative[2], ++f.informative[3];
-      if (min_count != max_count) ++f.informative[0];
-      if (truncated) ++f.informative[1];
-    } else {
-      const double forget = std::exp(-dt / s_.window_s);
-      for (auto& lw : f.log_w)
-        lw *= forget;
-      normalise_weights(f);
-    }
-    update_kinematics(f, point, false);
-    ++f.informative[4];
-    ++f.next_point;
-    f.standing = false;
-    remember_speed(f, tracks_.times_s[frame]);
+  if (s_.standing_mode && standing_step(f, seen, dt, scale)) {
+    // A pedestrian standing (arrived at a goal, waiting): the walker model does not apply, so
+    // the step says nothing about the preferred speed or direction, nor about the interaction
+    // parameters (the grid predicts a walker). The position is still tracked.
+    if (!f.standing) restore_speed_before_stop(f, seen.time_s);
+    f.standing = true;
+    update_grid(f, nullptr, dt, 0);
+    update_kinematics(f, seen, 0.0);
+    relax_speed(f, dt);
+    return;
   }
+  // Predictive position variance of the EAKF (per axis), for the grid likelihood.
+  double var = 0, px = 0, py = 0;
+  for (std::size_t i = 0; i < mk_; ++i)
+    px += kin(f, i)[kPx], py += kin(f, i)[kPy];
+  px /= nk, py /= nk;
+  for (std::size_t i = 0; i < mk_; ++i)
+    var += std::pow(kin(f, i)[kPx] - px, 2) + std::pow(kin(f, i)[kPy] - py, 2);
+  var /= 2 * (nk - 1);
+  if (interacted) ++f.informative[2], ++f.informative[3];
+  update_grid(f, interacted ? &seen : nullptr, dt, var);
+  // Held back by neighbours, the walking velocity says little about the preferred one: the
+  // speed and direction learn from the step only as far as free walking is probable.
+  update_kinematics(f, seen, 1.0 - f.p_interacting);
+  ++f.informative[4];
+  f.standing = false;
+  remember_speed(f, seen.time_s);
   relax_speed(f, dt);
-  refresh_parameters(f);
 }
 
-bool Estimator::standing_step(Filter& f, const TrackPoint& point, double dt_s, double scale) const {
+bool FilterEngine::standing_step(Filter& f, const Sighting& seen, double dt_s, double scale) const {
   // Two-mode switching model, filtered forward like a two-state HMM: walking at the preferred
   // velocity, or standing still (what a goal-directed agent does once at its goal, and what
   // waiting people do). Each mode's one-step prediction of the observed position is Gaussian:
   // walking = the members' predicted positions, standing = their previous positions plus
-  // position noise; the measurement noise is added to both. (A third, decelerating mode with the
-  // velocity decaying over RVO2's 1 s goal rule was tried: no better here, and at sigma 0.15 m
-  // it took ORCA slow-downs for arrivals; docs/identify.md.)
+  // position noise; the measurement noise is added to both (docs/experiments.md measures a
+  // third, decelerating mode).
   const double n = static_cast<double>(mk_);
   const double r = s_.measurement_noise_m * s_.measurement_noise_m;
   auto log_likelihood = [&](auto&& position, double extra_var) {
@@ -413,7 +524,7 @@ bool Estimator::standing_step(Filter& f, const TrackPoint& point, double dt_s, d
     for (std::size_t i = 0; i < mk_; ++i)
       var += std::pow(position(i, 0) - mx, 2) + std::pow(position(i, 1) - my, 2);
     const double s2 = var / (2 * (n - 1)) + extra_var + r;
-    const double ex = point.x_m - mx, ey = point.y_m - my;
+    const double ex = seen.x_m - mx, ey = seen.y_m - my;
     return -(ex * ex + ey * ey) / (2 * s2) - std::log(s2);
   };
   const double walk =
@@ -437,7 +548,7 @@ bool Estimator::standing_step(Filter& f, const TrackPoint& point, double dt_s, d
   return true;
 }
 
-void Estimator::remember_speed(Filter& f, double time_s) const {
+void FilterEngine::remember_speed(Filter& f, double time_s) const {
   if (f.speed_history.empty()) {
     f.speed_history.assign(kSpeedHistory * mk_, 0.0);
     f.speed_history_t.assign(kSpeedHistory, -1e300);
@@ -448,7 +559,7 @@ void Estimator::remember_speed(Filter& f, double time_s) const {
     f.speed_history[slot * mk_ + i] = kin(f, i)[kSpeed];
 }
 
-void Estimator::restore_speed_before_stop(Filter& f, double time_s) const {
+void FilterEngine::restore_speed_before_stop(Filter& f, double time_s) const {
   // A goal-directed agent slows down before it stands (RVO2's goal rule: the goal vector per 1 s
   // once closer than one second's walk), and the walker model reads that as a lower preferred
   // speed until the standing mode takes over, about when the speed has halved (0.7 s). The
@@ -471,12 +582,14 @@ void Estimator::restore_speed_before_stop(Filter& f, double time_s) const {
     kin(f, i)[kSpeed] = f.speed_history[slot * mk_ + i];
 }
 
-void Estimator::update_kinematics(Filter& f, const TrackPoint& point, bool standing) {
+void FilterEngine::update_kinematics(Filter& f, const Sighting& seen,
+                                     double speed_information) const {
   const double r = s_.measurement_noise_m * s_.measurement_noise_m;
   const double n = static_cast<double>(mk_);
-  std::vector<double> dz(mk_);
+  std::vector<double>& dz = f.dz;
+  dz.resize(mk_);
   for (std::size_t c : {kPx, kPy}) {
-    const double z = c == kPx ? point.x_m : point.y_m;
+    const double z = c == kPx ? seen.x_m : seen.y_m;
     std::array<double, kKin> mean{};
     for (std::size_t i = 0; i < mk_; ++i)
       for (std::size_t s = 0; s < kKin; ++s)
@@ -494,12 +607,14 @@ void Estimator::update_kinematics(Filter& f, const TrackPoint& point, bool stand
     for (std::size_t i = 0; i < mk_; ++i)
       dz[i] = mean_post - mean[c] + (alpha - 1.0) * (kin(f, i)[c] - mean[c]);
     for (std::size_t s = 0; s < kKin; ++s) {
-      // Standing: the position carries no information on the preferred velocity.
-      if (s == c || (standing && (s == kDir || s == kSpeed))) continue;
+      if (s == c) continue;
       double cov = 0;
       for (std::size_t i = 0; i < mk_; ++i)
         cov += (kin(f, i)[s] - mean[s]) * (kin(f, i)[c] - mean[c]);
-      const double b = cov / (n - 1) / var;
+      // The preferred velocity learns only the share speed_information of the step.
+      const double gain = s == kDir || s == kSpeed ? speed_information : 1.0;
+      if (!(gain > 0)) continue;
+      const double b = gain * cov / (n - 1) / var;
       for (std::size_t i = 0; i < mk_; ++i)
         kin(f, i)[s] += b * dz[i];
     }
@@ -508,11 +623,11 @@ void Estimator::update_kinematics(Filter& f, const TrackPoint& point, bool stand
   }
   for (std::size_t i = 0; i < mk_; ++i)
     kin(f, i)[kSpeed] = reflect(4, kin(f, i)[kSpeed]);
-  f.last_x = point.x_m;
-  f.last_y = point.y_m;
+  f.last_x = seen.x_m;
+  f.last_y = seen.y_m;
 }
 
-void Estimator::relax_speed(Filter& f, double dt_s) const {
+void FilterEngine::relax_speed(Filter& f, double dt_s) const {
   // Relaxation of the speed spread toward the prior's, mean kept (RTPS-style): information older
   // than about window_s fades, and the small ensemble cannot collapse.
   const double lambda = 1.0 - std::exp(-dt_s / s_.window_s);
@@ -532,110 +647,97 @@ void Estimator::relax_speed(Filter& f, double dt_s) const {
   }
 }
 
-void normalise_weights(Filter& f) {
-  const double top = *std::max_element(f.log_w.begin(), f.log_w.end());
-  double total = 0;
-  for (std::size_t j = 0; j < f.w.size(); ++j)
-    total += (f.w[j] = std::exp(f.log_w[j] - top));
-  for (auto& w : f.w)
-    w /= total;
+std::pair<double, double> FilterEngine::dominance_moments(const Filter& f) const {
+  // d = c0 + (linear part over the grid) + c_speed * clamp(speed); the grid part's moments are
+  // kept by summarise_grid, the speed's come from the members (independent of the grid).
+  double m = 0, m2 = 0;
+  const double n = static_cast<double>(mk_);
+  for (std::size_t i = 0; i < mk_; ++i) {
+    const double u =
+        std::clamp(static_cast<float>(kin(f, i)[kSpeed]), form_.lo[4], form_.hi[4]) * form_.c[4];
+    m += u / n, m2 += u * u / n;
+  }
+  const double mean = form_.c0 + f.grid_dominance_mean + m;
+  const double var = f.grid_dominance_var + std::max(0.0, m2 - m * m) * n / (n - 1);
+  return {std::clamp(mean, 0.0, 1.0), std::sqrt(var)};
 }
 
-void Estimator::weigh_and_resample(Filter& f, const TrackPoint& point, double dt_s,
-                                   double pred_var) {
-  const double forget = std::exp(-dt_s / s_.window_s);
-  const double var = s_.measurement_noise_m * s_.measurement_noise_m +
-                     s_.model_error_m * s_.model_error_m + pred_var;
-  for (std::size_t j = 0; j < mp_; ++j) {
-    const double ex = point.x_m - f.particle_x[j], ey = point.y_m - f.particle_y[j];
-    f.log_w[j] = f.log_w[j] * forget - (ex * ex + ey * ey) / (2.0 * var);
-  }
-  normalise_weights(f);
-  double sum_sq = 0;
-  for (double w : f.w)
-    sum_sq += w * w;
-  const double n = static_cast<double>(mp_);
-  if (1.0 / sum_sq >= 0.5 * n) return;
-  // Systematic resampling, then kernel jitter with Liu-West shrinkage (mean and spread kept).
-  const std::vector<double> old = f.theta;
-  const double start = f.rng.uniform() / n;
-  double cumulative = f.w[0];
-  std::size_t src = 0;
-  for (std::size_t j = 0; j < mp_; ++j) {
-    const double target = start + static_cast<double>(j) / n;
-    while (cumulative < target && src + 1 < mp_)
-      cumulative += f.w[++src];
-    std::copy_n(old.data() + src * kTheta, kTheta, par(f, j));
-  }
-  const double h = s_.jitter, a = std::sqrt(1.0 - h * h);
-  for (std::size_t k = 0; k < kTheta; ++k) {
-    double mean = 0, var_k = 0;
-    for (std::size_t j = 0; j < mp_; ++j)
-      mean += par(f, j)[k];
-    mean /= n;
-    for (std::size_t j = 0; j < mp_; ++j)
-      var_k += std::pow(par(f, j)[k] - mean, 2);
-    const double sd = std::sqrt(var_k / (n - 1));
-    for (std::size_t j = 0; j < mp_; ++j) {
-      double& u = par(f, j)[k];
-      u = reflect(k, a * u + (1.0 - a) * mean + h * sd * f.rng.normal());
+namespace {
+
+// Quantile q of a piecewise-uniform distribution (cell masses over [lo, hi] intervals).
+double cell_quantile(const GridAxis& axis, const std::vector<double>& mass, double q,
+                     bool integer) {
+  double cumulative = 0;
+  for (std::size_t i = 0; i < axis.size(); ++i) {
+    if (cumulative + mass[i] >= q && mass[i] > 0) {
+      const double t = (q - cumulative) / mass[i];
+      if (!integer) return axis.lo[i] + t * (axis.hi[i] - axis.lo[i]);
+      const double n = axis.hi[i] - axis.lo[i] + 1;
+      return axis.lo[i] + std::min(n - 1, std::floor(t * n));
     }
+    cumulative += mass[i];
   }
-  std::fill(f.log_w.begin(), f.log_w.end(), 0.0);
-  std::fill(f.w.begin(), f.w.end(), 1.0 / n);
+  return axis.hi.back();
 }
 
-std::pair<double, double> Estimator::dominance_moments(const Filter& f) const {
-  double sum = 0, sum_sq = 0;
-  for (std::size_t j = 0; j < mp_; ++j) {
-    double d = form_.c0;
-    for (std::size_t k = 0; k < kP; ++k)
-      d += form_.c[k] * std::clamp(f.p[k * mp_ + j], form_.lo[k], form_.hi[k]);
-    d = std::clamp(d, 0.0, 1.0);
-    sum += f.w[j] * d;
-    sum_sq += f.w[j] * d * d;
-  }
-  return {sum, std::sqrt(std::max(0.0, sum_sq - sum * sum))};
+// One-sided 95 % quantile of Student's t with `dof` degrees of freedom (Cornish-Fisher
+// expansion around the normal quantile; within 0.2 % for dof >= 3).
+double student_t95(std::size_t dof) {
+  const double z = 1.6448536269514722, n = static_cast<double>(std::max<std::size_t>(dof, 3));
+  const double z3 = z * z * z, z5 = z3 * z * z;
+  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n);
 }
 
-PedestrianEstimate Estimator::summarise(const Filter& f) const {
-  const Track& track = tracks_.tracks[f.track];
+// Radical inverse in base b: a low-discrepancy point in [0, 1) for sample index i.
+double radical_inverse(std::size_t i, std::size_t b) {
+  double inv = 1.0 / static_cast<double>(b), f = inv, r = 0;
+  for (; i > 0; i /= b, f *= inv)
+    r += f * static_cast<double>(i % b);
+  return r;
+}
+
+}  // namespace
+
+PedestrianEstimate FilterEngine::summarise(const Filter& f) const {
   PedestrianEstimate e;
-  e.id = track.id;
-  e.frames_seen = track.points.size();
-  e.first_time_s = tracks_.times_s[track.points.front().frame_index];
-  e.last_time_s = tracks_.times_s[track.points.back().frame_index];
-  double path = 0, time = 0;
-  for (std::size_t k = 1; k < track.points.size(); ++k) {
-    path += std::hypot(track.points[k].x_m - track.points[k - 1].x_m,
-                       track.points[k].y_m - track.points[k - 1].y_m);
-    time += tracks_.times_s[track.points[k].frame_index] -
-            tracks_.times_s[track.points[k - 1].frame_index];
-  }
-  e.mean_speed_mps = time > 0 ? path / time : 0;
-  double w_sq = 0;
-  for (double w : f.w)
-    w_sq += w * w;
-  const double bessel = w_sq < 1.0 ? 1.0 / (1.0 - w_sq) : 1.0;
+  e.id = f.id;
+  e.frames_seen = f.frames_seen;
+  e.first_time_s = f.first_time_s;
+  e.last_time_s = f.last_time_s;
+  e.mean_speed_mps = f.path_time_s > 0 ? f.path_m / f.path_time_s : 0;
+  const auto& ax = grid_.axes;
+  std::array<std::vector<double>, kTheta> marginal;
+  for (std::size_t k = 0; k < kTheta; ++k)
+    marginal[k].assign(ax[k].size(), 0.0);
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < ax[0].size(); ++i)
+    for (std::size_t j = 0; j < ax[1].size(); ++j)
+      for (std::size_t a = 0; a < ax[2].size(); ++a)
+        for (std::size_t b = 0; b < ax[3].size(); ++b, ++c) {
+          marginal[0][i] += f.post[c], marginal[1][j] += f.post[c];
+          marginal[2][a] += f.post[c], marginal[3][b] += f.post[c];
+        }
+  const double n = static_cast<double>(mk_);
+  double speed_mean = 0, speed_var = 0;
+  for (std::size_t i = 0; i < mk_; ++i)
+    speed_mean += kin(f, i)[kSpeed] / n;
+  for (std::size_t i = 0; i < mk_; ++i)
+    speed_var += std::pow(kin(f, i)[kSpeed] - speed_mean, 2) / (n - 1);
   for (std::size_t k = 0; k < kP; ++k) {
-    double mean = 0, var = 0;
-    if (k < kTheta) {
-      for (std::size_t j = 0; j < mp_; ++j)
-        mean += f.w[j] * f.theta[j * kTheta + k];
-      for (std::size_t j = 0; j < mp_; ++j)
-        var += f.w[j] * std::pow(f.theta[j * kTheta + k] - mean, 2);
-      var *= bessel;
-    } else {
-      const double n = static_cast<double>(mk_);
-      for (std::size_t i = 0; i < mk_; ++i)
-        mean += kin(f, i)[kSpeed] / n;
-      for (std::size_t i = 0; i < mk_; ++i)
-        var += std::pow(kin(f, i)[kSpeed] - mean, 2);
-      var /= n - 1;
-    }
     ParameterEstimate& pe = e.parameters[k];
-    pe.mean = mean;
-    pe.sd = std::sqrt(var);
+    if (k < kTheta) {
+      pe.mean = f.theta_mean[k];
+      pe.sd = std::sqrt(f.theta_var[k]);
+      pe.low = cell_quantile(ax[k], marginal[k], 0.05, k == 1);
+      pe.high = cell_quantile(ax[k], marginal[k], 0.95, k == 1);
+    } else {
+      pe.mean = speed_mean;
+      pe.sd = std::sqrt(speed_var);
+      // Student-t quantile with mk - 1 degrees of freedom: the sd is an ensemble estimate.
+      const double t95 = student_t95(mk_ - 1);
+      pe.low = std::max(s_.support.min[4], speed_mean - t95 * pe.sd);
+      pe.high = std::min(s_.support.max[4], speed_mean + t95 * pe.sd);
+    }
     pe.prior_sd = prior_sd_[k];
     pe.informative_steps = f.informative[k];
     if (pe.informative_steps == 0)
@@ -645,158 +747,54 @@ PedestrianEstimate Estimator::summarise(const Filter& f) const {
       pe.identifiability = Identifiability::identified;
     else
       pe.identifiability = Identifiability::weak;
-    pe.outside_study_box = mean < kMotionParameters[k].min || mean > kMotionParameters[k].max;
+    pe.outside_study_box = pe.mean < kMotionParameters[k].min || pe.mean > kMotionParameters[k].max;
   }
-  std::vector<std::pair<double, double>> d(mp_);  // (dominance, weight)
-  for (std::size_t j = 0; j < mp_; ++j) {
+  // Dominance: deterministic samples of the posterior. Cells by systematic sampling of the
+  // grid posterior, a low-discrepancy point inside each cell (uniform prior there), the speed
+  // from a Gaussian with the members' mean and sd (its quantiles through the same points).
+  constexpr std::size_t kSamples = 1024;
+  std::vector<double> d(kSamples);
+  std::vector<double> cumulative(grid_.cells);
+  std::partial_sum(f.post.begin(), f.post.end(), cumulative.begin());
+  const double speed_sd = std::sqrt(speed_var);
+  for (std::size_t s = 0; s < kSamples; ++s) {
+    const double u = (static_cast<double>(s) + 0.5) / kSamples;
+    std::size_t cell = static_cast<std::size_t>(
+        std::lower_bound(cumulative.begin(), cumulative.end(), u * cumulative.back()) -
+        cumulative.begin());
+    cell = std::min(cell, grid_.cells - 1);
+    std::size_t rest = cell;
+    std::array<std::size_t, kTheta> idx{};
+    for (std::size_t k = kTheta; k-- > 0;) {
+      idx[k] = rest % ax[k].size();
+      rest /= ax[k].size();
+    }
     MotionParameters p{};
-    for (std::size_t k = 0; k < kP; ++k)
-      p[k] = f.p[k * mp_ + j];
-    d[j] = {dominance_of(model_, p), f.w[j]};
+    static constexpr std::size_t kBases[] = {2, 3, 5, 7, 11};
+    for (std::size_t k = 0; k < kTheta; ++k) {
+      const double t = radical_inverse(s + 1, kBases[k]);
+      p[k] = k == 1 ? std::floor(ax[k].lo[idx[k]] + t * (ax[k].hi[idx[k]] - ax[k].lo[idx[k]] + 1))
+                    : ax[k].lo[idx[k]] + t * (ax[k].hi[idx[k]] - ax[k].lo[idx[k]]);
+    }
+    // Speed: mean + sd * z, z from the inverse logistic approximation of the normal quantile.
+    const double t = std::clamp(radical_inverse(s + 1, kBases[4]), 1e-6, 1 - 1e-6);
+    p[4] = speed_mean + speed_sd * 0.5513 * std::log(t / (1 - t));
+    d[s] = dominance_of(model_, p);
   }
-  const auto [mean, sd] = dominance_moments(f);
-  e.dominance = mean;
-  e.dominance_sd = sd;
+  double mean = 0, sq = 0;
+  for (double v : d)
+    mean += v / kSamples;
+  for (double v : d)
+    sq += (v - mean) * (v - mean) / kSamples;
   std::sort(d.begin(), d.end());
-  auto quantile = [&](double q) {
-    double cumulative = 0;
-    for (const auto& [value, weight] : d)
-      if ((cumulative += weight) >= q) return value;
-    return d.back().first;
-  };
-  e.dominance_low = quantile(0.05);
-  e.dominance_high = quantile(0.95);
+  e.dominance = mean;
+  e.dominance_sd = std::sqrt(sq);
+  e.dominance_low = d[static_cast<std::size_t>(0.05 * kSamples)];
+  e.dominance_high = d[static_cast<std::size_t>(0.95 * kSamples) - 1];
   return e;
 }
 
-IdentifyResult Estimator::run(Progress* progress) {
-  const std::size_t frames = tracks_.frames.size();
-  const std::size_t n_tracks = tracks_.tracks.size();
-  filters_.resize(n_tracks);
-  // Which tracks are alive (first..last observation) at each frame.
-  std::vector<std::size_t> first(n_tracks), last(n_tracks);
-  std::vector<std::vector<std::uint32_t>> starting(frames);
-  for (std::size_t t = 0; t < n_tracks; ++t) {
-    filters_[t].track = t;
-    first[t] = tracks_.tracks[t].points.front().frame_index;
-    last[t] = tracks_.tracks[t].points.back().frame_index;
-    starting[first[t]].push_back(static_cast<std::uint32_t>(t));
-  }
-  IdentifyResult result;
-  std::vector<std::uint32_t> alive;  // sorted track indices alive at the current frame
-  Snapshot snap;
-  snap.entry_of_track.assign(n_tracks, -1);
-  detail::SpatialGrid grid;
-  double motion_s = 0, dominance_s = 0;
-  std::vector<std::uint32_t> next_alive;
-  std::vector<std::pair<double, double>> frame_d(n_tracks);
-  using Clock = std::chrono::steady_clock;
-
-  for (std::size_t frame = 0; frame < frames; ++frame) {
-    const auto t0 = Clock::now();
-    // Tracks alive at the previous frame (still alive now) predict with its frozen snapshot.
-    std::vector<std::uint32_t> stepping;
-    for (auto t : alive)
-      if (last[t] >= frame) stepping.push_back(t);
-    const int threads = std::max(1, s_.threads);
-// Small frames run serially: a parallel region per frame costs more than it saves there (and
-// spin-waiting threads on a busy machine cost a lot more).
-#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (stepping.size() >= 32)
-    for (std::size_t k = 0; k < stepping.size(); ++k) {
-      Filter& f = filters_[stepping[k]];
-      // Neighbour candidates: nearest first, within the members' largest neighbour distance.
-      const std::size_t self_entry = static_cast<std::size_t>(snap.entry_of_track[f.track]);
-      float max_nd = 0;
-      for (std::size_t j = 0; j < mp_; ++j)
-        max_nd = std::max(max_nd, f.p[j]);
-      grid.query(snap.xs[self_entry], snap.ys[self_entry], max_nd,
-                 static_cast<std::uint32_t>(self_entry), kMaxCandidates, f.candidates);
-      f.neighbours.clear();
-      f.candidate_dist.clear();
-      for (const auto& c : f.candidates) {
-        f.neighbours.push_back(
-            {{static_cast<float>(snap.xs[c.index]), static_cast<float>(snap.ys[c.index])},
-             {snap.vx[c.index], snap.vy[c.index]},
-             snap.radius[c.index]});
-        f.candidate_dist.push_back(c.dist_sq);
-      }
-      step_track(f, frame);
-    }
-    // Tracks that start now.
-    for (auto t : starting[frame]) {
-      Filter& f = filters_[t];
-      start(f, tracks_.tracks[t].points.front());
-      f.next_point = 1;
-    }
-    next_alive.clear();
-    for (auto t : stepping)
-      next_alive.push_back(t);
-    for (auto t : starting[frame])
-      next_alive.push_back(t);
-    std::sort(next_alive.begin(), next_alive.end());
-    alive.swap(next_alive);
-
-    // Frozen snapshot of this frame for the next one.
-    snap.xs.clear(), snap.ys.clear(), snap.vx.clear(), snap.vy.clear(), snap.radius.clear();
-    snap.track.clear();
-    for (auto t : alive) {
-      const Filter& f = filters_[t];
-      double px = 0, py = 0, vx = 0, vy = 0, r = 0;
-      if (f.state_ready) {
-        for (std::size_t i = 0; i < mk_; ++i) {
-          const double* x = kin(f, i);
-          px += x[kPx], py += x[kPy], vx += x[kVx], vy += x[kVy];
-        }
-        px /= static_cast<double>(mk_), py /= static_cast<double>(mk_);
-        vx /= static_cast<double>(mk_), vy /= static_cast<double>(mk_);
-      } else {
-        px = f.last_x, py = f.last_y;
-      }
-      for (std::size_t j = 0; j < mp_; ++j)
-        r += f.w[j] * f.theta[j * kTheta + 3];
-      snap.entry_of_track[t] = static_cast<std::int64_t>(snap.xs.size());
-      snap.xs.push_back(px), snap.ys.push_back(py);
-      snap.vx.push_back(static_cast<float>(vx)), snap.vy.push_back(static_cast<float>(vy));
-      snap.radius.push_back(static_cast<float>(r));
-      snap.track.push_back(t);
-    }
-    grid.build(snap.xs, snap.ys);
-    const auto t1 = Clock::now();
-
-    // Dominance of every pedestrian observed at this frame.
-    for (auto t : alive) {
-      const Filter& f = filters_[t];
-      const TrackPoint& last_used = tracks_.tracks[t].points[f.next_point - 1];
-      if (last_used.frame_index == frame) frame_d[t] = dominance_moments(f);
-    }
-    const auto t2 = Clock::now();
-    for (auto t : alive) {
-      const Filter& f = filters_[t];
-      const TrackPoint& last_used = tracks_.tracks[t].points[f.next_point - 1];
-      if (last_used.frame_index == frame)
-        result.frames.push_back({frame, tracks_.tracks[t].id, last_used.x_m, last_used.y_m,
-                                 frame_d[t].first, frame_d[t].second});
-    }
-    motion_s += std::chrono::duration<double>(t1 - t0).count();
-    dominance_s += std::chrono::duration<double>(t2 - t1).count();
-    if (progress) progress->advance(1, 1);
-  }
-
-  for (const auto& f : filters_) {
-    result.pedestrians.push_back(summarise(f));
-    result.timing.orca_evaluations += f.orca_evaluations;
-  }
-  result.timing.pedestrians = n_tracks;
-  result.timing.frames = frames;
-  result.timing.threads = std::max(1, s_.threads);
-  if (frames > 0) {
-    result.timing.motion_model_s_per_frame = motion_s / static_cast<double>(frames);
-    result.timing.dominance_s_per_frame = dominance_s / static_cast<double>(frames);
-  }
-  return result;
-}
-
-}  // namespace
+}  // namespace detail
 
 std::string_view identifiability_name(Identifiability value) {
   switch (value) {
@@ -812,34 +810,9 @@ std::string_view identifiability_name(Identifiability value) {
 
 double dominance_of(const regression::Model& model, const MotionParameters& parameters) {
   MotionParameters p = parameters;
-  for (std::size_t k = 0; k < kP; ++k)
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k)
     p[k] = std::clamp(p[k], kMotionParameters[k].min, kMotionParameters[k].max);
   return regression::clamp_dominance(model.predict(p));
-}
-
-IdentifyResult identify_tracks(const TrackSet& tracks, const regression::Model& model,
-                               const EstimatorSettings& settings, Progress* progress) {
-  if (settings.kinematic_members < 4 || settings.parameter_particles < 4)
-    throw InputError("ensemble: expected at least 4 kinematic members and 4 parameter particles");
-  if (!(settings.measurement_noise_m > 0))
-    throw InputError("measurement noise: expected a value > 0 m");
-  if (!(settings.window_s > 0)) throw InputError("window: expected a value > 0 s");
-  if (!(settings.model_step_s > 0)) throw InputError("model step: expected a value > 0 s");
-  if (settings.threads < 1) throw InputError("threads: expected at least 1");
-  if (!(settings.mode_change_s > 0)) throw InputError("mode change: expected a time > 0 s");
-  if (!(settings.stop_lookback_s >= 0)) throw InputError("stop look-back: expected a time >= 0 s");
-  for (std::size_t k = 0; k < kP; ++k) {
-    if (!(settings.support.min[k] < settings.support.max[k]) || !(settings.support.min[k] > 0))
-      throw InputError(std::string(kMotionParameters[k].key) +
-                       ": support must satisfy 0 < min < max");
-    if (!(settings.prior.min[k] < settings.prior.max[k]) ||
-        settings.prior.min[k] < settings.support.min[k] ||
-        settings.prior.max[k] > settings.support.max[k])
-      throw InputError(std::string(kMotionParameters[k].key) +
-                       ": prior must satisfy support min <= min < max <= support max");
-  }
-  Estimator estimator(tracks, model, settings);
-  return estimator.run(progress);
 }
 
 }  // namespace pdm::identify
