@@ -20,17 +20,49 @@ if(PDM_SANITIZE)
     "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tools/lsan.supp:print_suppressions=0")
 endif()
 
-# pdm_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
-# Creates target pdm_<name> with alias pdm::<name>; only <folder>/include is public.
+# Shared libraries: symbols outside namespace pdm and the C API (fmt, Eigen, nlohmann-json and
+# standard-library template code compiled into a library) stay local through a linker version
+# script, and each library carries the SO version <major>.<minor> (0.x releases may break the
+# ABI). The script works on the objects as compiled for the static libraries (both are -fPIC),
+# so a shared build reuses the compiler cache of a static one.
+set(PDM_EXPORTED_SYMBOLS_SCRIPT "${CMAKE_CURRENT_LIST_DIR}/pdm_symbols.map")
+
+# pdm_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] [INSTALL])
+# Creates target pdm_<name> with alias pdm::<name>; only <folder>/include is public. INSTALL puts
+# the library and its headers into the install prefix as pdm::<name> of pdmkitConfig.cmake (the
+# runtime: cmake/pdmkit_install.cmake). Static unless BUILD_SHARED_LIBS.
 function(pdm_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(pdm_${name} STATIC ${ARG_SOURCES})
+  cmake_parse_arguments(ARG "INSTALL" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(pdm_${name} ${ARG_SOURCES})
   add_library(pdm::${name} ALIAS pdm_${name})
   target_include_directories(pdm_${name}
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(pdm_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE pdm_build_flags ${ARG_PRIVATE_DEPS})
-  set_target_properties(pdm_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # The public headers use std::span and concepts: consumers need C++20 too.
+  target_compile_features(pdm_${name} PUBLIC cxx_std_20)
+  target_link_libraries(pdm_${name} PUBLIC ${ARG_PUBLIC_DEPS}
+                        PRIVATE $<BUILD_INTERFACE:pdm_build_flags> ${ARG_PRIVATE_DEPS})
+  set_target_properties(pdm_${name} PROPERTIES
+    POSITION_INDEPENDENT_CODE ON
+    EXPORT_NAME ${name}
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  if(BUILD_SHARED_LIBS)
+    target_link_options(pdm_${name} PRIVATE
+      "LINKER:--version-script=${PDM_EXPORTED_SYMBOLS_SCRIPT}" "LINKER:--no-undefined")
+    set_property(TARGET pdm_${name} APPEND PROPERTY LINK_DEPENDS ${PDM_EXPORTED_SYMBOLS_SCRIPT})
+  endif()
+  if(ARG_INSTALL)
+    install(TARGETS pdm_${name} EXPORT pdmkitTargets
+      ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime
+              NAMELINK_COMPONENT runtime
+      RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/
+      DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT runtime)
+    set_property(GLOBAL APPEND PROPERTY PDM_INSTALLED_LIBRARIES ${name})
+  endif()
 endfunction()
 
 # pdm_add_test(<lib> SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s])

@@ -6,6 +6,7 @@ get_target_property(PDM_NAV_TOMLPP_INCLUDE tomlplusplus::tomlplusplus INTERFACE_
 
 pdm_add_library(navigation
   SOURCES src/complementary.cpp src/crowd.cpp src/crowd_identify.cpp src/vehicle.cpp src/vehicle_file.cpp
-  PUBLIC_DEPS pdm::common
-  PRIVATE_DEPS pdm::sim pdm::scenarios pdm::identify pdm::regression OpenMP::OpenMP_CXX)
+  PUBLIC_DEPS pdm::common pdm::regression
+  PRIVATE_DEPS pdm::sim pdm::scenarios pdm::identify OpenMP::OpenMP_CXX
+  INSTALL)
 target_include_directories(pdm_navigation SYSTEM PRIVATE ${PDM_NAV_TOMLPP_INCLUDE})

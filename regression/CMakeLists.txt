@@ -12,4 +12,5 @@ pdm_add_library(regression
   SOURCES src/dataset.cpp src/fit.cpp src/stats.cpp src/model.cpp src/predict.cpp src/panel.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_models.cpp
   PUBLIC_DEPS pdm::common Eigen3::Eigen
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>  # header-only
+  INSTALL)

@@ -24,6 +24,10 @@ target_link_libraries(pdm_results PUBLIC pdm::navigation)
 # `pdm reproduce`: the whole study as resumable stages, and its report (docs/reproduce.md). The
 # navigation demonstrations read scenarios/navigation/*.toml from the source tree.
 target_sources(pdm_results PRIVATE src/reproduce.cpp src/reproduce_report.cpp)
-target_link_libraries(pdm_results PRIVATE pdm::identify pdm::navigation)
+target_link_libraries(pdm_results PRIVATE pdm::navigation)
+
+# The top view of `pdm identify` (tracks.png): cairo is not a dependency of the runtime.
+target_sources(pdm_results PRIVATE src/identify_figure.cpp)
+target_link_libraries(pdm_results PUBLIC pdm::identify)
 set_source_files_properties(src/reproduce.cpp PROPERTIES
   COMPILE_DEFINITIONS "PDM_REPRODUCE_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

@@ -22,5 +22,6 @@ add_custom_command(OUTPUT ${embedded}
 pdm_add_library(scenarios
   SOURCES src/parse.cpp src/expand.cpp src/override.cpp src/geometry.cpp src/run.cpp
           src/trajectory_io.cpp src/study.cpp ${embedded}
-  PUBLIC_DEPS pdm::common pdm::sim)
+  PUBLIC_DEPS pdm::common pdm::sim
+  INSTALL)
 target_include_directories(pdm_scenarios SYSTEM PRIVATE ${PDM_TOMLPP_INCLUDE})

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   try {
     const auto pedestrians = read_dominances(argc, argv);
     const double d_des = *pdm::navigation::desired_dominance(pedestrians);
-    const pdm::navigation::DominanceCoefficients paper;  // D = (0.01, -0.07, -0.41, 0.05, 0.14)
+    const auto paper = pdm::regression::paper_model();  // D = (0.01, -0.07, -0.41, 0.05, 0.14)
     const auto robot = pdm::navigation::CrowdSettings::default_robot_profile();
     const auto solution = pdm::navigation::solve_complementary(paper, robot, d_des);
 

@@ -67,7 +67,7 @@ void print_table(const pdm::identify::IdentifyResult& result) {
       std::printf(" %16s", pdm::format_fixed(estimate.mean, 3).c_str());
     // The planning horizon carries the model's largest coefficient, so say how well the data
     // pinned it down: the dominance of a pedestrian whose horizon was never tested is mostly prior.
-    const auto horizon = p.parameters[2].identifiability;
+    const auto horizon = p.parameters[pdm::motion::planning_horizon].identifiability;
     std::printf(" %9s %7s %7s %8s\n", pdm::format_fixed(p.dominance, 3).c_str(),
                 pdm::format_fixed(p.dominance_low, 3).c_str(),
                 pdm::format_fixed(p.dominance_high, 3).c_str(),

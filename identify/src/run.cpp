@@ -1,10 +1,8 @@
 #include "pdm/identify/run.h"
 
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <optional>
 #include <sstream>
 
 #include "pdm/common/csv.h"
@@ -26,27 +24,20 @@ std::string f6(double v) {
   return format_double(std::round(v * 1e6) / 1e6);
 }
 
-struct Rgb {
-  double r, g, b;
-};
-
-// Dominance colour ramp (blue = submissive, yellow = dominant; after viridis' end points).
-Rgb ramp(double d) {
-  static const Rgb stops[] = {{0.27, 0.00, 0.33}, {0.13, 0.57, 0.55}, {0.99, 0.91, 0.14}};
-  d = std::clamp(d, 0.0, 1.0) * 2.0;
-  const int i = std::min(1, static_cast<int>(d));
-  const double t = d - i;
-  return {stops[i].r + t * (stops[i + 1].r - stops[i].r),
-          stops[i].g + t * (stops[i + 1].g - stops[i].g),
-          stops[i].b + t * (stops[i + 1].b - stops[i].b)};
-}
-
-cairo_status_t append_png(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
 }  // namespace
+
+std::string identify_provenance(const std::string& source_name, std::string_view source_text,
+                                const std::string& model_name, const EstimatorSettings& s) {
+  std::ostringstream prov;
+  prov << "# pdmkit identify format_version=" << kFormatVersion << " tool=pdm " << version() << '\n'
+       << "# source=" << source_name << " sha256=" << sha256_hex(source_text)
+       << " model=" << model_name << " seed=" << s.seed
+       << " kinematic_members=" << s.kinematic_members
+       << " parameter_particles=" << s.parameter_particles
+       << " measurement_noise_m=" << format_double(s.measurement_noise_m)
+       << " window_s=" << format_double(s.window_s) << '\n';
+  return prov.str();
+}
 
 std::string pedestrians_csv(const IdentifyResult& result, const std::string& provenance) {
   std::ostringstream out;
@@ -95,71 +86,6 @@ std::string timing_csv(const IdentifyTiming& timing, const std::string& scenario
   return out.str();
 }
 
-std::string tracks_png(const IdentifyResult& result, const TrackSet& tracks) {
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (const auto& r : result.frames) {
-    x0 = std::min(x0, r.x_m), x1 = std::max(x1, r.x_m);
-    y0 = std::min(y0, r.y_m), y1 = std::max(y1, r.y_m);
-  }
-  if (result.frames.empty()) x0 = y0 = 0, x1 = y1 = 1;
-  const int width = 900, height = 760, margin = 40, bar = 70;
-  const double span = std::max({x1 - x0, y1 - y0, 1.0});
-  const double scale = std::min((width - 2.0 * margin - bar) / std::max(x1 - x0, 1e-9),
-                                (height - 2.0 * margin) / std::max(y1 - y0, 1e-9));
-  const double s = std::min(scale, (width - 2.0 * margin - bar) / span * 4.0);
-  auto px = [&](double x) { return margin + (x - x0) * s; };
-  auto py = [&](double y) { return height - margin - (y - y0) * s; };  // y up
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_set_line_width(cr, 2.0);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  // Segments between consecutive frames of the same pedestrian (frames are sorted by frame, id).
-  std::map<std::int64_t, const FrameDominance*> previous;
-  for (const auto& r : result.frames) {
-    auto it = previous.find(r.id);
-    if (it != previous.end()) {
-      const Rgb c = ramp(r.dominance);
-      cairo_set_source_rgb(cr, c.r, c.g, c.b);
-      cairo_move_to(cr, px(it->second->x_m), py(it->second->y_m));
-      cairo_line_to(cr, px(r.x_m), py(r.y_m));
-      cairo_stroke(cr);
-    }
-    previous[r.id] = &r;
-  }
-  // Colour bar with labels.
-  const double bx = width - bar + 10, by0 = margin, by1 = height - margin;
-  for (int i = 0; i < 100; ++i) {
-    const Rgb c = ramp(i / 99.0);
-    cairo_set_source_rgb(cr, c.r, c.g, c.b);
-    const double ya = by1 - (by1 - by0) * (i + 1) / 100.0;
-    cairo_rectangle(cr, bx, ya, 18, (by1 - by0) / 100.0 + 0.5);
-    cairo_fill(cr);
-  }
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 12);
-  cairo_move_to(cr, bx + 22, by0 + 10);
-  cairo_show_text(cr, "d=1");
-  cairo_move_to(cr, bx + 22, by1);
-  cairo_show_text(cr, "d=0");
-  // 1 m and 5 m scale bar.
-  const double len = s * 5.0;
-  cairo_set_line_width(cr, 1.5);
-  cairo_move_to(cr, margin, height - 15);
-  cairo_line_to(cr, margin + len, height - 15);
-  cairo_stroke(cr);
-  cairo_move_to(cr, margin + len + 6, height - 11);
-  cairo_show_text(cr, "5 m");
-  (void)tracks;
-  cairo_destroy(cr);
-  std::string png;
-  cairo_surface_write_to_png_stream(surface, append_png, &png);
-  cairo_surface_destroy(surface);
-  return png;
-}
-
 IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
   ensure_writable_directory(options.out_dir);
   const std::string text = read_file(options.input);
@@ -172,29 +98,27 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
   report.tracks = tracks.tracks.size();
   report.frames = tracks.frames.size();
   {
-    Progress::set_quiet(!options.progress);
-    Progress progress("identify", static_cast<long>(tracks.frames.size()));
-    progress.set_unit_name("frames");
-    report.result = identify_tracks(tracks, model, options.estimator, &progress);
-    progress.finish();
+    // Progress is this call's own: other calls and the process-wide quiet flag are untouched.
+    std::optional<Progress> progress;
+    if (options.progress) {
+      progress.emplace("identify", static_cast<long>(tracks.frames.size()));
+      progress->set_unit_name("frames");
+    }
+    report.result =
+        identify_tracks(tracks, model, options.estimator, progress ? &*progress : nullptr);
+    if (progress) progress->finish();
   }
   const auto& s = options.estimator;
-  std::ostringstream prov;
-  prov << "# pdmkit identify format_version=" << kFormatVersion << " tool=pdm " << version() << '\n'
-       << "# source=" << options.input.filename().string() << " sha256=" << sha256_hex(text)
-       << " model=" << model.name << " seed=" << s.seed
-       << " kinematic_members=" << s.kinematic_members
-       << " parameter_particles=" << s.parameter_particles
-       << " measurement_noise_m=" << format_double(s.measurement_noise_m)
-       << " window_s=" << format_double(s.window_s) << '\n';
+  const std::string provenance =
+      identify_provenance(options.input.filename().string(), text, model.name, s);
   auto write = [&](const std::string& name, const std::string& content) {
     const auto path = options.out_dir / name;
     write_file_atomic(path, content);
     report.files.push_back(path);
   };
-  write("pedestrians.csv", pedestrians_csv(report.result, prov.str()));
-  write("frames.csv", frames_csv(report.result, tracks, prov.str()));
-  write("tracks.png", tracks_png(report.result, tracks));
+  write("pedestrians.csv", pedestrians_csv(report.result, provenance));
+  write("frames.csv", frames_csv(report.result, tracks, provenance));
+  if (options.draw_tracks) write("tracks.png", options.draw_tracks(report.result, tracks));
   write("timing.csv", timing_csv(report.result.timing, options.input.filename().string()));
 
   std::ostringstream out;
@@ -244,8 +168,10 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
                 "s/frame (%d threads)\n",
                 t.pedestrians, t.frames, t.motion_model_s_per_frame, t.dominance_s_per_frame,
                 t.threads);
-  out << line << "wrote " << options.out_dir.string()
-      << "/{pedestrians.csv, frames.csv, tracks.png, timing.csv}\n";
+  out << line << "wrote " << options.out_dir.string() << "/{";
+  for (std::size_t i = 0; i < report.files.size(); ++i)
+    out << (i > 0 ? ", " : "") << report.files[i].filename().string();
+  out << "}\n";
   report.summary = out.str();
   return report;
 }

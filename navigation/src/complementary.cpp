@@ -125,8 +125,36 @@ std::string fmt3(double v) {
 
 }  // namespace
 
-double predict_dominance(const DominanceCoefficients& model, const MotionParameters& parameters) {
-  return model.intercept + dot(model.coefficients, normalize_motion_parameters(parameters));
+TableDominance table_dominance(const regression::Model& model) {
+  TableDominance t;
+  t.intercept = model.coefficients.intercept;
+  if (!std::isfinite(t.intercept))
+    throw InputError(model.source, 0, "intercept", "expected a finite number");
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
+    const auto& info = kMotionParameters[k];
+    const double d = model.coefficients.d[k];
+    const double m = model.defaults[k];
+    const double h = model.half_ranges[k];
+    const std::string key(info.key);
+    if (!std::isfinite(d)) throw InputError(model.source, 0, "coefficients." + key, "not finite");
+    if (!std::isfinite(m) || !std::isfinite(h) || h <= 0.0)
+      throw InputError(model.source, 0, "normalisation." + key,
+                       "expected a finite default and a half range > 0");
+    const double g = info.half_range();
+    // Same normalisation as the table: the coefficients are used as they are (no rounding).
+    if (m == info.default_value && h == g) {
+      t.coefficients[k] = d;
+      continue;
+    }
+    t.coefficients[k] = d * g / h;
+    t.intercept += d * (info.default_value - m) / h;
+  }
+  return t;
+}
+
+double predict_dominance(const regression::Model& model, const MotionParameters& parameters) {
+  const TableDominance t = table_dominance(model);
+  return t.intercept + dot(t.coefficients, normalize_motion_parameters(parameters));
 }
 
 std::optional<double> desired_dominance(std::span<const ObservedPedestrian> pedestrians,
@@ -169,8 +197,9 @@ void validate(const RobotProfile& robot) {
   }
 }
 
-ComplementarySolution solve_complementary(const DominanceCoefficients& model,
+ComplementarySolution solve_complementary(const regression::Model& pdm_model,
                                           const RobotProfile& robot, double desired) {
+  const TableDominance model = table_dominance(pdm_model);
   validate(robot);
   if (!std::isfinite(desired)) throw InputError("", 0, "d_des", "expected a finite dominance");
   const MotionParameters x0 = normalize_motion_parameters(robot.nominal);

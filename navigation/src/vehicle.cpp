@@ -255,7 +255,7 @@ CrossingScenario default_crossing_scenario() {
   };
   const MotionParameters dominant{15.0, 5.0, 2.0, 1.0, 1.4};
   const MotionParameters submissive{15.0, 25.0, 20.0, 0.5, 1.2};
-  const DominanceCoefficients paper;
+  const regression::Model paper = regression::paper_model();
   sc.cases.push_back(
       timed("dominant", std::clamp(predict_dominance(paper, dominant), 0.0, 1.0), dominant[4]));
   sc.cases.push_back(timed("submissive", std::clamp(predict_dominance(paper, submissive), 0.0, 1.0),

@@ -92,7 +92,7 @@ CrossingCase read_case(const Reader& r, const toml::table& t, const std::string&
     }
     r.known_keys(pt, at + "parameters.",
                  {"neighbor_dist", "max_neighbors", "planning_horizon", "radius", "pref_speed"});
-    c.dominance = std::clamp(predict_dominance(DominanceCoefficients{}, p), 0.0, 1.0);
+    c.dominance = std::clamp(predict_dominance(regression::paper_model(), p), 0.0, 1.0);
     c.speed_mps = p[4];
   }
   r.number(t, at, "speed_mps", c.speed_mps);

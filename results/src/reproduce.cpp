@@ -22,6 +22,7 @@
 #include "pdm/regression/model.h"
 #include "pdm/regression/panel.h"
 #include "pdm/results/fit_report.h"
+#include "pdm/results/identify_figure.h"
 #include "pdm/results/navigation_figure.h"
 #include "pdm/results/stimulus_analysis.h"
 #include "pdm/results/stimulus_build.h"
@@ -431,6 +432,7 @@ StageResult stage_identify(Context& c) {
   o.estimator.threads = c.jobs;
   o.out_dir = c.at("identify/out");
   o.progress = c.options.progress;
+  o.draw_tracks = identify_tracks_png;
   const identify::IdentifyRunReport r = identify::run_identify(o);
   const auto& peds = r.result.pedestrians;
   std::vector<double> d;

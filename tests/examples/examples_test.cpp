@@ -113,7 +113,7 @@ TEST(ComplementaryRobotExample, TakesTheComplementOfTheMeanDominance) {
   ASSERT_EQ(o.rc, 0) << o.out;
   EXPECT_NE(o.out.find("d_des = 0.7000"), std::string::npos) << o.out;
   const auto solution = pdm::navigation::solve_complementary(
-      {}, pdm::navigation::CrowdSettings::default_robot_profile(), 0.7);
+      pdm::regression::paper_model(), pdm::navigation::CrowdSettings::default_robot_profile(), 0.7);
   EXPECT_NE(o.out.find("achieved dominance " + pdm::format_fixed(solution.achieved_dominance, 4)),
             std::string::npos)
       << o.out;

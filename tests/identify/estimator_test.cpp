@@ -178,8 +178,10 @@ TEST(Estimator, SharedEthSequenceEndToEnd) {
       "preferred speed %.3f m/s (%zu pedestrians with >= 3 annotations)\n",
       walking_median, walking.size(), pref_median, pref.size());
   EXPECT_NEAR(pref_median, walking_median, 0.2);
-  for (const char* name : {"pedestrians.csv", "frames.csv", "tracks.png", "timing.csv"})
+  for (const char* name : {"pedestrians.csv", "frames.csv", "timing.csv"})
     EXPECT_TRUE(std::filesystem::exists(options.out_dir / name)) << name;
+  // The figure is drawn only with a drawing function (results::identify_tracks_png).
+  EXPECT_FALSE(std::filesystem::exists(options.out_dir / "tracks.png"));
 }
 
 // A walker who arrives at a goal and stands there (RVO2's goal rule: it slows down over the last

@@ -27,7 +27,7 @@ struct Brute {
 
 // Grid over neighbour distance, radius, speed (and every integer Max Neighbors); planning horizon
 // is solved from the equality, so every grid point satisfies D·x = d_des exactly.
-Brute brute_force(const DominanceCoefficients& model, const RobotProfile& robot, double target,
+Brute brute_force(const regression::Model& model, const RobotProfile& robot, double target,
                   int steps) {
   Brute best;
   const MotionParameters x0 = normalize_motion_parameters(robot.nominal);
@@ -50,8 +50,8 @@ Brute brute_force(const DominanceCoefficients& model, const RobotProfile& robot,
           x[3] = at(3, b);
           x[4] = at(4, c);
           x[kHorizon] = 0;
-          const double rest = dot5(model.coefficients, x);
-          x[kHorizon] = (target - rest) / model.coefficients[kHorizon];
+          const double rest = dot5(model.coefficients.d, x);
+          x[kHorizon] = (target - rest) / model.coefficients.d[kHorizon];
           if (x[kHorizon] < lo[kHorizon] || x[kHorizon] > hi[kHorizon]) continue;
           double cost = 0;
           for (std::size_t k = 0; k < 5; ++k)
@@ -93,7 +93,7 @@ TEST(Complementary, WeightingFavoursNearAndVisiblePedestrians) {
 }
 
 TEST(Complementary, MeetsEqualityAndMatchesBruteForce) {
-  const DominanceCoefficients model;
+  const regression::Model model = regression::paper_model();
   struct Case {
     RobotProfile robot;
     double target;
@@ -116,7 +116,7 @@ TEST(Complementary, MeetsEqualityAndMatchesBruteForce) {
     const auto s = solve_complementary(model, c.robot, c.target);
     ASSERT_TRUE(s.reachable) << c.target;
     EXPECT_NEAR(s.achieved_dominance, c.target, 1e-9);
-    EXPECT_NEAR(dot5(model.coefficients, normalize_motion_parameters(s.parameters)), c.target,
+    EXPECT_NEAR(dot5(model.coefficients.d, normalize_motion_parameters(s.parameters)), c.target,
                 1e-9);
     expect_inside(s, c.robot);
     const Brute b = brute_force(model, c.robot, c.target, 60);
@@ -132,7 +132,7 @@ TEST(Complementary, MeetsEqualityAndMatchesBruteForce) {
 TEST(Complementary, SpeedLimitIsAHardBound) {
   RobotProfile slow;
   slow.upper[4] = 1.5;
-  const auto s = solve_complementary(DominanceCoefficients{}, slow, 0.9);
+  const auto s = solve_complementary(regression::paper_model(), slow, 0.9);
   ASSERT_TRUE(s.reachable);
   EXPECT_LE(s.parameters[4], 1.5);
   EXPECT_NEAR(s.achieved_dominance, 0.9, 1e-9);
@@ -141,13 +141,13 @@ TEST(Complementary, SpeedLimitIsAHardBound) {
 TEST(Complementary, ReportsUnreachableAndUsesNearestReach) {
   RobotProfile tight;  // planning horizon cannot go below 12 s: high dominance is out of reach
   tight.lower[2] = 12.0;
-  const auto s = solve_complementary(DominanceCoefficients{}, tight, 0.95);
+  const auto s = solve_complementary(regression::paper_model(), tight, 0.95);
   EXPECT_FALSE(s.reachable);
   EXPECT_LT(s.reachable_max, 0.95);
   EXPECT_NEAR(s.achieved_dominance, s.reachable_max, 1e-12);
   EXPECT_FALSE(s.note.empty());
   expect_inside(s, tight);
-  const auto low = solve_complementary(DominanceCoefficients{}, tight, -0.9);
+  const auto low = solve_complementary(regression::paper_model(), tight, -0.9);
   EXPECT_FALSE(low.reachable);
   EXPECT_NEAR(low.achieved_dominance, low.reachable_min, 1e-12);
 }
@@ -155,7 +155,7 @@ TEST(Complementary, ReportsUnreachableAndUsesNearestReach) {
 TEST(Complementary, NominalAlreadyCompliantCostsNothing) {
   RobotProfile robot;
   robot.nominal = {15.0, 10.0, 12.5, 0.8, 1.4};  // d = -0.41 * (12.5 - 24) / 11.5 = 0.41
-  const auto s = solve_complementary(DominanceCoefficients{}, robot, 0.41);
+  const auto s = solve_complementary(regression::paper_model(), robot, 0.41);
   EXPECT_NEAR(s.cost, 0.0, 1e-20);
   EXPECT_NEAR(s.parameters[2], 12.5, 1e-12);
 }
@@ -164,16 +164,38 @@ TEST(Complementary, BadProfilesGiveClearMessages) {
   RobotProfile robot;
   robot.weights[3] = 0.0;
   try {
-    solve_complementary(DominanceCoefficients{}, robot, 0.5);
+    solve_complementary(regression::paper_model(), robot, 0.5);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("weights.radius"), std::string::npos) << e.what();
   }
   RobotProfile empty;
   empty.lower[4] = 3.0;
-  EXPECT_THROW(solve_complementary(DominanceCoefficients{}, empty, 0.5), InputError);
-  EXPECT_THROW(solve_complementary(DominanceCoefficients{}, RobotProfile{}, std::nan("")),
+  EXPECT_THROW(solve_complementary(regression::paper_model(), empty, 0.5), InputError);
+  EXPECT_THROW(solve_complementary(regression::paper_model(), RobotProfile{}, std::nan("")),
                InputError);
+}
+
+// A model file with its own normalisation (defaults and half ranges other than the table's) is
+// restated in the table's normalisation, not used as if it had the table's: the solution reaches
+// the requested dominance as the model itself predicts it.
+TEST(Complementary, ModelWithItsOwnNormalisationIsConvertedExactly) {
+  regression::Model model = regression::paper_model();
+  model.defaults = {10.0, 20.0, 12.0, 1.0, 1.6};
+  model.half_ranges = {5.0, 10.0, 6.0, 0.5, 0.4};
+  model.coefficients.intercept = 0.1;
+  const MotionParameters p{20.0, 7.0, 5.0, 0.6, 1.5};
+  EXPECT_NEAR(predict_dominance(model, p), model.predict(p), 1e-12);
+  const auto s = solve_complementary(model, RobotProfile{}, 0.3);
+  ASSERT_TRUE(s.reachable) << s.note;
+  EXPECT_NEAR(model.predict(s.parameters), 0.3, 1e-9);
+  EXPECT_NEAR(s.achieved_dominance, 0.3, 1e-9);
+  // The table's own normalisation: the coefficients are taken bit for bit.
+  const auto paper = table_dominance(regression::paper_model());
+  EXPECT_EQ(paper.coefficients, regression::paper_model().coefficients.d);
+  EXPECT_EQ(paper.intercept, 0.0);
+  model.half_ranges[2] = 0.0;
+  EXPECT_THROW(table_dominance(model), InputError);
 }
 
 }  // namespace

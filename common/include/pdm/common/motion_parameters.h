@@ -3,19 +3,20 @@
 // Parameters"; DESIGN.md §2) as one table. x_k = (P_k - default_k) / half_range_k.
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string_view>
 
 namespace pdm {
 
 struct MotionParameterInfo {
-  std::string_view key;      ///< key used in files and on the command line
-  std::string_view label;    ///< the paper's name
-  std::string_view rvo_name; ///< RVO2's name
+  std::string_view key;       ///< key used in files and on the command line
+  std::string_view label;     ///< the paper's name
+  std::string_view rvo_name;  ///< RVO2's name
   std::string_view unit;
   double min;
   double max;
   double default_value;
-  bool integer;              ///< Max Neighbors: random draws are rounded
+  bool integer;  ///< Max Neighbors: random draws are rounded
   constexpr double half_range() const { return (max - min) / 2.0; }
 };
 
@@ -33,9 +34,43 @@ inline constexpr std::array<MotionParameterInfo, kMotionParameterCount> kMotionP
 /// The five values in the table's order.
 using MotionParameters = std::array<double, kMotionParameterCount>;
 
+/// Indices by name, for any array in the table's order (MotionParameters, an estimate's
+/// parameters, a model's coefficients): p[motion::planning_horizon] is p[2].
+namespace motion {
+inline constexpr std::size_t neighbor_dist = 0;
+inline constexpr std::size_t max_neighbors = 1;
+inline constexpr std::size_t planning_horizon = 2;
+inline constexpr std::size_t radius = 3;
+inline constexpr std::size_t pref_speed = 4;
+}  // namespace motion
+static_assert(kMotionParameters[motion::neighbor_dist].key == "neighbor_dist" &&
+              kMotionParameters[motion::max_neighbors].key == "max_neighbors" &&
+              kMotionParameters[motion::planning_horizon].key == "planning_horizon" &&
+              kMotionParameters[motion::radius].key == "radius" &&
+              kMotionParameters[motion::pref_speed].key == "pref_speed");
+
+/// The index of a parameter named by its key ("planning_horizon"), the paper's label ("Planning
+/// Horizon") or RVO2's name ("timeHorizon"); nullopt when none matches.
+constexpr std::optional<std::size_t> motion_parameter_index(std::string_view name) {
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
+    const auto& info = kMotionParameters[k];
+    if (name == info.key || name == info.label || name == info.rvo_name) return k;
+  }
+  return std::nullopt;
+}
+
+/// As motion_parameter_index, but throws pdm::InputError naming `name` and the valid keys.
+std::size_t require_motion_parameter_index(std::string_view name);
+
+/// The value of the parameter `name` (see motion_parameter_index) in `p`; throws InputError.
+inline double motion_parameter(const MotionParameters& p, std::string_view name) {
+  return p[require_motion_parameter_index(name)];
+}
+
 constexpr MotionParameters default_motion_parameters() {
   MotionParameters p{};
-  for (std::size_t k = 0; k < kMotionParameterCount; ++k) p[k] = kMotionParameters[k].default_value;
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k)
+    p[k] = kMotionParameters[k].default_value;
   return p;
 }
 

@@ -10,17 +10,25 @@
 #include <string>
 
 #include "pdm/common/motion_parameters.h"
+#include "pdm/regression/model.h"
 
 namespace pdm::navigation {
 
-/// Linear dominance model d = coefficients · x (the paper's PDM has no intercept).
-struct DominanceCoefficients {
-  MotionParameters coefficients{0.01, -0.07, -0.41, 0.05, 0.14};  ///< the paper's D
+/// A PDM model's pooled linear form d = intercept + D · x restated in the normalisation of the
+/// paper's parameter table (kMotionParameters), in which the robot's cost is defined: a model
+/// file with its own defaults m and half ranges h gives D'_k = D_k g_k / h_k and
+/// b' = b + sum_k D_k (t_k - m_k) / h_k (t, g: the table's defaults and half ranges). For a model
+/// with the table's normalisation (the paper's, every `pdm fit` model) D' = D and b' = b exactly.
+struct TableDominance {
+  MotionParameters coefficients{};
   double intercept = 0.0;
 };
+/// Throws pdm::InputError naming the model when a coefficient, default or half range is not
+/// finite or a half range is not > 0.
+TableDominance table_dominance(const regression::Model& model);
 
-/// d = intercept + D · normalize(P), not clamped.
-double predict_dominance(const DominanceCoefficients& model, const MotionParameters& parameters);
+/// d = b' + D' · normalize(P) (= the model's own raw prediction), not clamped.
+double predict_dominance(const regression::Model& model, const MotionParameters& parameters);
 
 /// Optional weighting of pedestrians when forming d_des (the paper weights all equally).
 struct DesiredDominanceWeighting {
@@ -74,7 +82,8 @@ struct ComplementarySolution {
 
 /// Solves the complementary-parameter QP exactly. When d_des cannot be reached inside the
 /// limits, returns the cost-optimal point at the nearest reachable dominance, reachable=false.
-ComplementarySolution solve_complementary(const DominanceCoefficients& model,
-                                          const RobotProfile& robot, double desired_dominance);
+/// `model`: regression::paper_model(), regression::load_model("model.json"), ...
+ComplementarySolution solve_complementary(const regression::Model& model, const RobotProfile& robot,
+                                          double desired_dominance);
 
 }  // namespace pdm::navigation

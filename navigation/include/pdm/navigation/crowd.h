@@ -45,7 +45,7 @@ struct CrowdSettings {
   /// shoved out of a corridor's mouth returns to the corridor. 0 = head straight for the goal.
   double guide_lookahead_m = 2.0;
   RobotProfile robot = default_robot_profile();
-  DominanceCoefficients model;
+  regression::Model model = regression::paper_model();  ///< the pedestrians' and robots' PDM
   DesiredDominanceWeighting weighting;
   int threads = 1;  ///< runs in parallel; results do not depend on it
   /// Pedestrian parameters are drawn per seed, uniformly in this box (physical units).

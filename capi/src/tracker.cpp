@@ -1,0 +1,2 @@
+// The streaming-tracker part of the C API (pdm_c.h, "the streaming tracker").
+#include "handles.h"
