@@ -2,9 +2,11 @@
 # in and out (docs/python.md). May use: common, sim, regression, identify, navigation, pybind11,
 # NumPy. Installed into <prefix>/${PDM_PYTHON_INSTALL_DIR} (top-level CMakeLists.txt);
 # PYTHONPATH=<that folder> imports it.
-pybind11_add_module(pdm_python MODULE
+# NO_EXTRAS: no link-time optimisation (the libraries are not built with it either).
+pybind11_add_module(pdm_python MODULE NO_EXTRAS
   src/module.cpp src/model.cpp src/navigation.cpp src/world.cpp src/tracker.cpp)
-set_target_properties(pdm_python PROPERTIES OUTPUT_NAME pdmkit
+set_target_properties(pdm_python PROPERTIES OUTPUT_NAME pdmkit CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(pdm_python PRIVATE pdm_build_flags pdm::identify pdm::navigation pdm::sim
                                          pdm::regression pdm::common Python::NumPy)

@@ -6,12 +6,17 @@
 #include <string>
 
 #include "pdm/common/motion_parameters.h"
+#include "pdm/identify/tracker.h"
 #include "pdm/regression/model.h"
 #include "pdm/sim/world.h"
 #include "pdm_c.h"
 
 struct pdm_model {
   pdm::regression::Model model;
+};
+
+struct pdm_tracker {
+  pdm::identify::Tracker tracker;
 };
 
 struct pdm_world {

@@ -9,11 +9,13 @@
 #include <exception>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "pdm/common/error.h"
 #include "pdm/common/motion_parameters.h"
 #include "pdm/common/text.h"
 #include "pdm/identify/estimator.h"
+#include "pdm/identify/tracker.h"
 #include "pdm/identify/tracks.h"
 #include "pdm/regression/model.h"
 
@@ -55,12 +57,26 @@ Arguments parse_arguments(int argc, char** argv) {
   return a;
 }
 
-void print_table(const pdm::identify::IdentifyResult& result) {
+// Feeds the tracks to a streaming Tracker frame by frame, as a robot's perception would; the
+// Tracker thins input denser than the 0.4 s annotation step (30 fps CSV, say) itself, so the
+// numbers are `pdm identify`'s.
+std::vector<pdm::identify::PedestrianEstimate> track(const pdm::identify::TrackSet& tracks,
+                                                     pdm::identify::Tracker& tracker) {
+  std::vector<std::vector<pdm::identify::Observation>> frames(tracks.frames.size());
+  for (const auto& t : tracks.tracks)
+    for (const auto& p : t.points)
+      frames[p.frame_index].push_back({t.id, p.x_m, p.y_m});
+  for (std::size_t f = 0; f < frames.size(); ++f)
+    tracker.observe(tracks.times_s[f], frames[f]);
+  return tracker.estimates();
+}
+
+void print_table(const std::vector<pdm::identify::PedestrianEstimate>& pedestrians) {
   std::printf("%6s %6s %7s", "id", "frames", "speed");
   for (const auto& info : pdm::kMotionParameters)
     std::printf(" %16s", std::string(info.key).c_str());
   std::printf(" %9s %7s %7s %8s\n", "dominance", "d_p05", "d_p95", "horizon?");
-  for (const auto& p : result.pedestrians) {
+  for (const auto& p : pedestrians) {
     std::printf("%6lld %6zu %7s", static_cast<long long>(p.id), p.frames_seen,
                 pdm::format_fixed(p.mean_speed_mps, 3).c_str());
     for (const auto& estimate : p.parameters)
@@ -82,11 +98,13 @@ int main(int argc, char** argv) {
     const Arguments a = parse_arguments(argc, argv);
     const pdm::identify::TrackSet tracks = pdm::identify::read_tracks(a.file, a.import);
     const pdm::regression::Model model = pdm::regression::paper_model();
-    const auto result = pdm::identify::identify_tracks(tracks, model, a.settings);
-    std::printf("# %s: %zu pedestrians, %zu frames, model %s, seed %llu\n", tracks.source.c_str(),
-                result.pedestrians.size(), tracks.frames.size(), model.name.c_str(),
+    pdm::identify::Tracker tracker(model, a.settings);
+    const auto pedestrians = track(tracks, tracker);
+    std::printf("# %s: %zu pedestrians, %zu of %zu frames used, model %s, seed %llu\n",
+                tracks.source.c_str(), pedestrians.size(), tracker.frames_used(),
+                tracks.frames.size(), model.name.c_str(),
                 static_cast<unsigned long long>(a.settings.seed));
-    print_table(result);
+    print_table(pedestrians);
     return 0;
   } catch (const pdm::InputError& e) {
     std::fprintf(stderr, "identify_dominance: error: %s\n", e.what());

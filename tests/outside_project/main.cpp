@@ -16,6 +16,7 @@
 #include "pdm/common/motion_parameters.h"
 #include "pdm/identify/estimator.h"
 #include "pdm/identify/run.h"
+#include "pdm/identify/tracker.h"
 #include "pdm/identify/tracks.h"
 #include "pdm/navigation/complementary.h"
 #include "pdm/navigation/crowd.h"
@@ -31,11 +32,21 @@ std::string read_text(const std::filesystem::path& path) {
   return text.str();
 }
 
-pdm::identify::IdentifyResult estimate(const pdm::identify::TrackSet& parsed,
+// The tracks fed to a streaming Tracker one frame at a time, as a robot's perception would
+// deliver them; the Tracker thins dense input to the annotation step itself.
+pdm::identify::IdentifyResult estimate(const pdm::identify::TrackSet& tracks,
                                        const pdm::regression::Model& model,
                                        const pdm::identify::EstimatorSettings& settings) {
-  const auto tracks = pdm::identify::subsample_tracks(parsed, 0.4);
-  return pdm::identify::identify_tracks(tracks, model, settings);
+  std::vector<std::vector<pdm::identify::Observation>> frames(tracks.frames.size());
+  for (const auto& track : tracks.tracks)
+    for (const auto& p : track.points)
+      frames[p.frame_index].push_back({track.id, p.x_m, p.y_m});
+  pdm::identify::Tracker tracker(model, settings);
+  for (std::size_t f = 0; f < frames.size(); ++f)
+    tracker.observe(tracks.times_s[f], frames[f]);
+  pdm::identify::IdentifyResult result;
+  result.pedestrians = tracker.estimates();
+  return result;
 }
 
 void choose_robot(const pdm::identify::IdentifyResult& result,

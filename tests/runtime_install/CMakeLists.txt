@@ -34,7 +34,8 @@ add_executable(sim_reference ${PROJECT_SOURCE_DIR}/tests/python/sim_reference.cp
 target_link_libraries(sim_reference PRIVATE pdm_build_flags pdm::sim)
 add_test(NAME runtime_install/PythonTests
   COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site}
-          PDM_SIM_REFERENCE=$<TARGET_FILE:sim_reference> PDM_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared
+          PDM_SIM_REFERENCE=$<TARGET_FILE:sim_reference> PDM_BINARY=$<TARGET_FILE:pdm>
+          PDM_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared
           ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
 
 set_tests_properties(runtime_install/OutsideProjectReproducesPdmIdentify

@@ -44,7 +44,7 @@ for lib in "${libs[@]}"; do
 done
 # Only pdmkit's own symbols are exported: no fmt, nlohmann-json or Eigen code.
 for lib in "${libs[@]}"; do
-  if nm -D --defined-only -C "$lib" | grep -E " [TWVD] " | grep -vE " (pdm::|pdm_|typeinfo|vtable|VTT|guard variable)" | head -5 | grep .; then
+  if nm -D --defined-only -C "$lib" | grep -E " [TWVD] " | grep -vE " (pdm::|pdm_|typeinfo|vtable|VTT|guard variable|_init$|_fini$)" | head -5 | grep .; then
     echo "FAIL: $lib exports symbols outside pdm:: and pdm_*" >&2
     status=1
   fi
