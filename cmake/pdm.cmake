@@ -49,6 +49,8 @@ function(pdm_add_library name)
     VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
   if(BUILD_SHARED_LIBS)
+    # Installed side by side: each library finds the others in its own folder.
+    set_target_properties(pdm_${name} PROPERTIES INSTALL_RPATH "$ORIGIN")
     target_link_options(pdm_${name} PRIVATE
       "LINKER:--version-script=${PDM_EXPORTED_SYMBOLS_SCRIPT}" "LINKER:--no-undefined")
     set_property(TARGET pdm_${name} APPEND PROPERTY LINK_DEPENDS ${PDM_EXPORTED_SYMBOLS_SCRIPT})

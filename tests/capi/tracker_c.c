@@ -111,7 +111,8 @@ static void world_part(void) {
   float x0, y0, x1, y1;
   pdm_world_position(world, id0, &x0, &y0);
   pdm_world_position(world, id1, &x1, &y1);
-  check(x0 > 1.0f && x1 < 9.0f && x1 - x0 > 0.0f, "agents walked toward each other");
+  /* Head on: both move toward each other and keep their ORCA radii (1.5 m each) apart. */
+  check(x0 > 0.5f && x1 < 9.5f && x1 - x0 > 3.0f, "agents walked toward each other");
   check(pdm_world_position(world, 5, &x0, &y0) == PDM_ERROR_NOT_FOUND, "unknown agent");
   a.radius_m = -1.0f;
   check(pdm_world_add_agent(world, &a, 0.0f, 0.0f, &id0) == PDM_ERROR_INPUT, "bad settings");

@@ -7,6 +7,8 @@ import pytest
 
 DEFAULTS = np.array([15.0, 10.0, 24.0, 0.8, 1.4])
 HALF_RANGES = np.array([13.5, 19.5, 11.5, 0.85, 0.5])
+TABLE_MIN = np.array([3.0, 1.0, 1.0, 0.3, 1.2])  # the paper's parameter table
+TABLE_MAX = np.array([30.0, 40.0, 24.0, 2.0, 2.2])
 
 
 def test_desired_dominance():
@@ -35,11 +37,11 @@ def test_solution_meets_the_equality_and_is_optimal():
         x = (s.parameters - DEFAULTS) / HALF_RANGES
         assert float(d @ x) == pytest.approx(d_des, abs=1e-9)
         assert s.achieved_dominance == pytest.approx(d_des, abs=1e-9)
-        assert np.all(s.parameters >= np.maximum(robot.lower, DEFAULTS - HALF_RANGES) - 1e-9)
-        assert np.all(s.parameters <= np.minimum(robot.upper, DEFAULTS + HALF_RANGES) + 1e-9)
+        lower = np.maximum(robot.lower, TABLE_MIN)
+        upper = np.minimum(robot.upper, TABLE_MAX)
+        assert np.all(s.parameters >= lower - 1e-9) and np.all(s.parameters <= upper + 1e-9)
         assert s.parameters[1] == round(s.parameters[1])  # integer Max Neighbors
-        lo = (np.maximum(robot.lower, DEFAULTS - HALF_RANGES) - DEFAULTS) / HALF_RANGES
-        hi = (np.minimum(robot.upper, DEFAULTS + HALF_RANGES) - DEFAULTS) / HALF_RANGES
+        lo, hi = (lower - DEFAULTS) / HALF_RANGES, (upper - DEFAULTS) / HALF_RANGES
         best = cost(x, x0, robot.weights)
         rng = np.random.default_rng(1)
         free = [0, 2, 3, 4]  # Max Neighbors stays at the solution's integer

@@ -88,12 +88,13 @@ def test_blocks_equals_rvo2_bit_for_bit():
 
 def test_goals_and_bad_input():
     world = pdmkit.World(time_step_s=0.1)
-    world.add_agents(np.array([[0.0, 0.0], [10.0, 0.0]]), pdmkit.AgentSettings(pref_speed_mps=1.0))
-    world.set_goals(np.array([[5.0, 0.0], [10.0, 5.0]]))
+    # Two walkers 100 m apart (beyond the 15 m neighbour distance): each walks freely.
+    world.add_agents(np.array([[0.0, 0.0], [100.0, 0.0]]), pdmkit.AgentSettings(pref_speed_mps=1.0))
+    world.set_goals(np.array([[5.0, 0.0], [100.0, 5.0]]))
     world.step(20)
     p = world.positions()
     # Free walkers at 1 m/s for 2 s, goals farther than that: 2 m along each line.
-    np.testing.assert_allclose(p, [[2.0, 0.0], [10.0, 2.0]], atol=1e-4)
+    np.testing.assert_allclose(p, [[2.0, 0.0], [100.0, 2.0]], atol=1e-4)
     assert world.time_s == pytest.approx(2.0)
     with pytest.raises(ValueError, match=r"shape \(n, 2\)"):
         world.set_goals(np.zeros((2, 3)))
