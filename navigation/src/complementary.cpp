@@ -119,6 +119,10 @@ RelaxedResult solve_relaxed(const MotionParameters& d, const MotionParameters& x
   return r;
 }
 
+bool same_up_to_rounding(double a, double b) {
+  return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b));
+}
+
 std::string fmt3(double v) {
   return format_fixed(v, 3);
 }
@@ -141,8 +145,9 @@ TableDominance table_dominance(const regression::Model& model) {
       throw InputError(model.source, 0, "normalisation." + key,
                        "expected a finite default and a half range > 0");
     const double g = info.half_range();
-    // Same normalisation as the table: the coefficients are used as they are (no rounding).
-    if (m == info.default_value && h == g) {
+    // The table's normalisation (to the rounding of its half ranges, e.g. (2.2 - 1.2) / 2 is not
+    // exactly the 0.5 a model file holds): the coefficients are used as they are.
+    if (same_up_to_rounding(m, info.default_value) && same_up_to_rounding(h, g)) {
       t.coefficients[k] = d;
       continue;
     }

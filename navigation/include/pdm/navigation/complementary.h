@@ -18,7 +18,8 @@ namespace pdm::navigation {
 /// paper's parameter table (kMotionParameters), in which the robot's cost is defined: a model
 /// file with its own defaults m and half ranges h gives D'_k = D_k g_k / h_k and
 /// b' = b + sum_k D_k (t_k - m_k) / h_k (t, g: the table's defaults and half ranges). For a model
-/// with the table's normalisation (the paper's, every `pdm fit` model) D' = D and b' = b exactly.
+/// with the table's normalisation (the paper's, every `pdm fit` model; equal to 1e-12 relative,
+/// the rounding of the table's half ranges) D' = D and b' = b exactly.
 struct TableDominance {
   MotionParameters coefficients{};
   double intercept = 0.0;
