@@ -43,6 +43,24 @@ std::optional<Solution> solve_least_squares(const MatrixXd& x, const VectorXd& y
   return s;
 }
 
+Eigen::RowVectorXd design_row(const MotionParameters& p, bool intercept) {
+  const auto x = normalize_motion_parameters(p);
+  const int offset = intercept ? 1 : 0;
+  Eigen::RowVectorXd row(5 + offset);
+  if (offset) row(0) = 1.0;
+  for (int k = 0; k < 5; ++k)
+    row(offset + k) = x[static_cast<size_t>(k)];
+  return row;
+}
+
+std::vector<std::string> coefficient_keys(bool intercept) {
+  std::vector<std::string> keys;
+  if (intercept) keys.emplace_back("intercept");
+  for (const auto& info : kMotionParameters)
+    keys.emplace_back(info.key);
+  return keys;
+}
+
 }  // namespace detail
 
 std::string_view form_name(FitForm form) {
@@ -85,21 +103,11 @@ double ridge_lambda(const FitOptions& o) {
 }
 
 std::vector<std::string> coefficient_keys(FitForm form) {
-  std::vector<std::string> keys;
-  if (has_intercept(form)) keys.emplace_back("intercept");
-  for (const auto& info : kMotionParameters)
-    keys.emplace_back(info.key);
-  return keys;
+  return detail::coefficient_keys(has_intercept(form));
 }
 
 Eigen::RowVectorXd design_row(const MotionParameters& p, FitForm form) {
-  const auto x = normalize_motion_parameters(p);
-  const int offset = has_intercept(form) ? 1 : 0;
-  Eigen::RowVectorXd row(5 + offset);
-  if (offset) row(0) = 1.0;
-  for (int k = 0; k < 5; ++k)
-    row(offset + k) = x[static_cast<size_t>(k)];
-  return row;
+  return detail::design_row(p, has_intercept(form));
 }
 
 MatrixXd design_matrix(const Dataset& data, FitForm form) {

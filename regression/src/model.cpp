@@ -9,6 +9,7 @@
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
 #include "pdm/common/version.h"
+#include "pdm/regression/ordinal.h"
 
 namespace pdm::regression {
 namespace detail {
@@ -39,7 +40,38 @@ double Model::predict(const MotionParameters& p, std::string_view scenario) cons
   double d = c->intercept;
   for (size_t k = 0; k < kMotionParameterCount; ++k)
     d += c->d[k] * x[k];
+  if (ordinal) return implied_dominance(ordinal->thresholds, d, ordinal->rater_sd);
   return d;
+}
+
+std::string_view model_kind_name(ModelKind kind) {
+  switch (kind) {
+    case ModelKind::ols:
+      return "ols";
+    case ModelKind::mixed:
+      return "mixed";
+    case ModelKind::ordinal:
+      return "ordinal";
+  }
+  return "?";
+}
+
+ModelKind parse_model_kind(std::string_view text) {
+  for (auto k : {ModelKind::ols, ModelKind::mixed, ModelKind::ordinal})
+    if (text == model_kind_name(k)) return k;
+  throw InputError("--model: expected ols|mixed|ordinal, got '" + std::string(text) + "'");
+}
+
+std::string model_form_text(const Model& m) {
+  switch (m.kind) {
+    case ModelKind::mixed:
+      return "mixed_" + std::string(form_name(m.form));
+    case ModelKind::ordinal:
+      return "ordinal_logit";
+    case ModelKind::ols:
+      break;
+  }
+  return std::string(form_name(m.form));
 }
 
 double clamp_dominance(double d) {
@@ -105,6 +137,64 @@ struct Reader {
   }
 };
 
+void read_form(const Reader& r, const std::string& text, Model& m) {
+  if (text == "ordinal_logit") {
+    m.kind = ModelKind::ordinal;
+    m.form = FitForm::no_intercept;
+    return;
+  }
+  std::string_view ols = text;
+  if (ols.starts_with("mixed_")) {
+    m.kind = ModelKind::mixed;
+    ols.remove_prefix(6);
+  }
+  try {
+    m.form = parse_form(ols);
+  } catch (const InputError&) {
+    m.form = FitForm::ridge;
+  }
+  if (m.form == FitForm::ridge && !(m.kind == ModelKind::ols && ols == "ridge"))
+    r.fail("form",
+           "expected no_intercept|intercept|ridge|mixed_no_intercept|mixed_intercept|"
+           "ordinal_logit, got \"" +
+               text + "\"");
+}
+
+/// The kind-specific members: variance_components (mixed), ordinal (ordinal); refused elsewhere.
+void read_rater_model_parameters(const Reader& r, const Json& j, Model& m) {
+  const bool has_components = j.contains("variance_components"),
+             has_ordinal = j.contains("ordinal");
+  if (has_components != (m.kind == ModelKind::mixed))
+    r.fail("variance_components",
+           m.kind == ModelKind::mixed ? "missing" : "only mixed forms have it");
+  if (has_ordinal != (m.kind == ModelKind::ordinal))
+    r.fail("ordinal", m.kind == ModelKind::ordinal ? "missing" : "only ordinal_logit has it");
+  auto positive = [&](const Json& obj, const std::string& path, const char* key) {
+    const double v = r.number(r.member(obj, path, key), path + "." + key);
+    if (v < 0) r.fail(path + "." + key, "expected a standard deviation >= 0");
+    return v;
+  };
+  if (has_components) {
+    const Json& c = j["variance_components"];
+    m.mixed = MixedComponents{positive(c, "variance_components", "rater_sd"),
+                              positive(c, "variance_components", "video_sd"),
+                              positive(c, "variance_components", "residual_sd")};
+  }
+  if (has_ordinal) {
+    const Json& o = j["ordinal"];
+    const Json& t = r.member(o, "ordinal", "thresholds");
+    if (!t.is_array() || t.size() != 4) r.fail("ordinal.thresholds", "expected 4 numbers");
+    OrdinalParameters p;
+    for (size_t k = 0; k < 4; ++k) {
+      p.thresholds[k] = r.number(t[k], "ordinal.thresholds[" + std::to_string(k) + "]");
+      if (k > 0 && !(p.thresholds[k] > p.thresholds[k - 1]))
+        r.fail("ordinal.thresholds", "expected increasing thresholds");
+    }
+    p.rater_sd = positive(o, "ordinal", "rater_sd");
+    m.ordinal = p;
+  }
+}
+
 }  // namespace
 
 Model model_from_fit(const FitResult& f, const Dataset& data, const LoocvResult* loocv,
@@ -127,15 +217,59 @@ Model model_from_fit(const FitResult& f, const Dataset& data, const LoocvResult*
   return m;
 }
 
+namespace {
+
+Model rater_model_base(const RaterData& data, const RaterLoocv* loocv, int n) {
+  Model m;
+  m.name = "fit of " + std::filesystem::path(data.videos.source).filename().string();
+  m.data_sha256 = data.videos.sha256;
+  m.n = n;
+  if (loocv) {
+    m.loocv_mae = loocv->mae;
+    m.loocv_rmse = loocv->rmse;
+  }
+  m.tool_version = std::string(version());
+  return m;
+}
+
+}  // namespace
+
+Model model_from_mixed(const MixedFit& f, const RaterData& data, const RaterLoocv* loocv) {
+  Model m = rater_model_base(data, loocv, f.videos);
+  m.kind = ModelKind::mixed;
+  m.form = f.intercept ? FitForm::intercept : FitForm::no_intercept;
+  m.coefficients = {f.motion_coefficients(), f.intercept_value()};
+  m.mixed = MixedComponents{f.variances[0].sd, f.variances[1].sd, f.variances[2].sd};
+  return m;
+}
+
+Model model_from_ordinal(const OrdinalFit& f, const RaterData& data, const RaterLoocv* loocv) {
+  Model m = rater_model_base(data, loocv, f.videos);
+  m.kind = ModelKind::ordinal;
+  m.coefficients = {f.motion_coefficients(), 0.0};
+  m.ordinal = OrdinalParameters{f.threshold_values(), f.rater.sd};
+  return m;
+}
+
 std::string model_to_json(const Model& m) {
   Json j;
   j["format"] = std::string(kModelFormat);
   j["format_version"] = kModelFormatVersion;
   j["name"] = m.name;
-  j["form"] = std::string(form_name(m.form));
+  j["form"] = model_form_text(m);
   j["coefficients"] = by_key(m.coefficients.d);
   j["intercept"] = m.coefficients.intercept;
   j["lambda"] = m.lambda;
+  if (m.mixed)
+    j["variance_components"] = {{"rater_sd", m.mixed->rater_sd},
+                                {"video_sd", m.mixed->video_sd},
+                                {"residual_sd", m.mixed->residual_sd}};
+  if (m.ordinal) {
+    Json thresholds = Json::array();
+    for (double a : m.ordinal->thresholds)
+      thresholds.push_back(a);
+    j["ordinal"] = {{"thresholds", thresholds}, {"rater_sd", m.ordinal->rater_sd}};
+  }
   j["normalisation"] = {{"defaults", by_key(m.defaults)}, {"half_ranges", by_key(m.half_ranges)}};
   j["data"] = {{"sha256", m.data_sha256.empty() ? Json(nullptr) : Json(m.data_sha256)}, {"n", m.n}};
   if (m.statistics) {
@@ -179,11 +313,7 @@ Model model_from_json(std::string_view text, std::string_view source) {
   Model m;
   m.source = std::string(source);
   m.name = r.text(r.member(j, "", "name"), "name");
-  try {
-    m.form = parse_form(r.text(r.member(j, "", "form"), "form"));
-  } catch (const InputError&) {
-    r.fail("form", "expected no_intercept|intercept|ridge");
-  }
+  read_form(r, r.text(r.member(j, "", "form"), "form"), m);
   m.coefficients.d = r.parameters(r.member(j, "", "coefficients"), "coefficients");
   m.coefficients.intercept = r.number(r.member(j, "", "intercept"), "intercept");
   if (m.form != FitForm::intercept && m.coefficients.intercept != 0)
@@ -229,6 +359,7 @@ Model model_from_json(std::string_view text, std::string_view source) {
     c.intercept = r.number(r.member(value, path, "intercept"), path + ".intercept");
     m.per_scenario[scenario] = c;
   }
+  read_rater_model_parameters(r, j, m);
   m.tool_version = r.text(r.member(j, "", "tool_version"), "tool_version");
   return m;
 }

@@ -71,11 +71,23 @@ MotionParameters parse_parameter_list(std::string_view text) {
 
 std::string describe_model(const Model& m) {
   std::string out = "model: " + m.name + " (" + (m.source.empty() ? "in memory" : m.source) + ")\n";
-  out += "form: " + std::string(form_name(m.form));
+  out.append("form: ").append(model_form_text(m));
   if (m.form == FitForm::ridge) out += ", lambda " + format_double(m.lambda);
   out += "\n";
   if (m.form == FitForm::intercept)
     out += "intercept: " + format_double(m.coefficients.intercept) + "\n";
+  if (m.mixed) {
+    out.append("variance components (sd): rater ").append(format_double(m.mixed->rater_sd));
+    out.append(", video ").append(format_double(m.mixed->video_sd));
+    out.append(", residual ").append(format_double(m.mixed->residual_sd)).append("\n");
+  }
+  if (m.ordinal) {
+    out.append("thresholds (logit):");
+    for (double a : m.ordinal->thresholds)
+      out.append(" ").append(format_double(a));
+    out.append("; rater sd ").append(format_double(m.ordinal->rater_sd));
+    out.append("; D below is on the latent logit scale, d is the implied dominance\n");
+  }
   out += "parameter          D         default   half range  unit\n";
   for (size_t k = 0; k < kMotionParameterCount; ++k) {
     char line[160];

@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <optional>
 
+#include "pdm/regression/dataset.h"
+
 namespace pdm::regression::detail {
 
 struct Solution {
@@ -16,5 +18,12 @@ struct Solution {
 /// nullopt when the (augmented) design is rank-deficient.
 std::optional<Solution> solve_least_squares(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
                                             double lambda, bool want_details = true);
+
+/// The regression row of one video: (1, x) with an intercept, else x, x normalised by the paper's
+/// table (DESIGN.md §2).
+Eigen::RowVectorXd design_row(const MotionParameters& p, bool intercept);
+
+/// The coefficient names in design-row order ("intercept" first when present).
+std::vector<std::string> coefficient_keys(bool intercept);
 
 }  // namespace pdm::regression::detail

@@ -31,9 +31,31 @@ struct ModelCoefficients {
   double intercept = 0;
 };
 
+/// Which model the coefficients belong to (`pdm fit --model`).
+enum class ModelKind {
+  ols,      ///< the paper's least squares on the labels (form: no_intercept|intercept|ridge)
+  mixed,    ///< the LMM of per-rater dominance: fixed effects only (form no_intercept|intercept)
+  ordinal,  ///< the CLMM of the answers: latent-scale β, thresholds, rater sd
+};
+std::string_view model_kind_name(ModelKind kind);  ///< "ols" | "mixed" | "ordinal"
+/// Parses "ols" | "mixed" | "ordinal"; throws InputError otherwise.
+ModelKind parse_model_kind(std::string_view text);
+
+/// The LMM's variance components (sd, dominance units).
+struct MixedComponents {
+  double rater_sd = 0, video_sd = 0, residual_sd = 0;
+};
+
+/// The CLMM's threshold and rater-effect parameters (latent logit scale).
+struct OrdinalParameters {
+  std::array<double, 4> thresholds{};
+  double rater_sd = 0;
+};
+
 struct Model {
   std::string name;  ///< "paper" for the built-in one; otherwise free text
-  FitForm form = FitForm::no_intercept;
+  ModelKind kind = ModelKind::ols;
+  FitForm form = FitForm::no_intercept;  ///< ordinal: no_intercept (the thresholds carry it)
   double lambda = 0;
   ModelCoefficients coefficients;
   MotionParameters defaults = default_motion_parameters();
@@ -44,6 +66,8 @@ struct Model {
   std::optional<double> loocv_mae;
   std::optional<double> loocv_rmse;
   std::map<std::string, ModelCoefficients> per_scenario;  ///< only with --per-scenario
+  std::optional<MixedComponents> mixed;                   ///< kind mixed
+  std::optional<OrdinalParameters> ordinal;               ///< kind ordinal
   std::string tool_version;
   std::string source;  ///< where it was loaded from (not written)
 
@@ -51,12 +75,17 @@ struct Model {
   /// x_k = (P_k - default_k) / half_range_k with this model's normalisation.
   MotionParameters normalise(const MotionParameters& p) const;
   /// Raw d = b0 + D · x (not clamped). `scenario` selects a per-scenario fit when present.
+  /// Ordinal models give the implied dominance of η = D · x (in 0..1 by construction).
   double predict(const MotionParameters& p, std::string_view scenario = {}) const;
 };
 
 /// Builds a model from a fit (and optional LOOCV / per-scenario fits).
 Model model_from_fit(const FitResult& fit, const Dataset& data, const LoocvResult* loocv,
                      std::span<const ScenarioFit> per_scenario = {});
+
+/// The JSON `form` of a model: the OLS forms as they are, "mixed_no_intercept",
+/// "mixed_intercept", "ordinal_logit".
+std::string model_form_text(const Model& model);
 
 /// Serialises with a fixed key order and shortest round-trip floats (byte-stable).
 std::string model_to_json(const Model& model);
