@@ -15,7 +15,8 @@ namespace pdm::cli {
 
 void register_fit(CLI::App& app) {
   struct Options {
-    std::string labels, ratings, db, form = "no_intercept", out;
+    std::string labels, ratings, db, form = "no_intercept", out, model = "ols";
+    bool compare = false;
     double lambda = 0;
     bool per_scenario = false;
     int bootstrap = 1000;
@@ -36,6 +37,14 @@ void register_fit(CLI::App& app) {
   cmd->add_option("--form", o->form, "no_intercept (the paper's) | intercept | ridge")
       ->capture_default_str();
   cmd->add_option("--lambda", o->lambda, "ridge penalty (form ridge only)");
+  cmd->add_option("--model", o->model,
+                  "model written to model.json: ols (the paper's least squares on the labels) | "
+                  "mixed (REML mixed model of per-rater d, random rater and video intercepts) | "
+                  "ordinal (cumulative link mixed model of the answers); mixed and ordinal need "
+                  "--ratings or --db and add a side-by-side comparison to the report")
+      ->capture_default_str();
+  cmd->add_flag("--compare", o->compare,
+                "fit all three models and compare them in the report (needs ratings)");
   cmd->add_flag("--per-scenario", o->per_scenario, "also fit each scenario on its own videos");
   cmd->add_option("--bootstrap", o->bootstrap, "bootstrap replicates (0 = off)")
       ->capture_default_str();
@@ -61,6 +70,8 @@ void register_fit(CLI::App& app) {
     }
     if (!o->ratings.empty()) job.ratings_path = o->ratings;
     job.options.form = regression::parse_form(o->form);
+    job.model = regression::parse_model_kind(o->model);
+    job.compare_models = o->compare;
     job.options.lambda = o->lambda;
     job.per_scenario = o->per_scenario;
     job.bootstrap_replicates = o->bootstrap;
@@ -74,6 +85,18 @@ void register_fit(CLI::App& app) {
     for (const auto& c : s.fit.coefficients)
       std::printf("  %-17s %8s  (SE %s)\n", c.key.c_str(), format_fixed(c.estimate, 4).c_str(),
                   format_fixed(c.std_error, 4).c_str());
+    if (s.comparison)
+      for (const auto& m : s.comparison->models) {
+        if (m.kind == "ols") continue;
+        std::printf("%s: LOOCV MAE %s (leave one video out)\n", m.kind.c_str(),
+                    format_fixed(m.loocv_mae, 4).c_str());
+        for (const auto& c : m.coefficients)
+          std::printf("  %-17s %8s  [%s, %s]\n", c.key.c_str(), format_fixed(c.estimate, 4).c_str(),
+                      format_fixed(c.ci_low, 4).c_str(), format_fixed(c.ci_high, 4).c_str());
+        for (const auto& v : m.variances)
+          std::printf("  sd %-15s %8s  (%s %% of the variance)\n", v.group.c_str(),
+                      format_fixed(v.sd, 4).c_str(), format_fixed(100 * v.share, 1).c_str());
+      }
     std::printf("wrote %zu files to %s\n", s.written.size(), o->out.c_str());
   });
 }

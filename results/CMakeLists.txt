@@ -5,6 +5,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
 
 pdm_add_library(results
   SOURCES src/cairo_bytes.cpp src/plot.cpp src/report.cpp src/fit_report.cpp
+          src/model_comparison.cpp
   PUBLIC_DEPS pdm::common pdm::regression
   PRIVATE_DEPS PkgConfig::CAIRO)
 

@@ -173,9 +173,69 @@ Figure coefficient_figure(const FitResult& f) {
           c};
 }
 
+/// Fits the rater-aware models the job asks for and fills the comparison.
+void fit_rater_models(const FitJob& job, const Dataset& data, std::span<const Rating> ratings,
+                      FitSummary& s) {
+  const bool want_mixed = job.compare_models || job.model == ModelKind::mixed;
+  const bool want_ordinal = job.compare_models || job.model == ModelKind::ordinal;
+  if (!want_mixed && !want_ordinal) return;
+  if (!job.ratings_path)
+    throw InputError("", 0, "--model",
+                     "the mixed and ordinal models fit the individual answers: give --ratings "
+                     "FILE or --db study.db");
+  const RaterData rd = join_ratings(data, ratings);
+  ModelComparison cmp;
+  cmp.confidence = job.options.confidence;
+  cmp.videos = static_cast<int>(data.rows.size());
+  cmp.raters = static_cast<int>(rd.raters.size());
+  cmp.rater_video_cells = static_cast<int>(rd.cells.size());
+  cmp.answers = 4 * cmp.rater_video_cells;
+  cmp.models.push_back(compared_ols(s.fit, s.loocv));
+  Progress progress("rater-aware models", (want_mixed ? 1 : 0) + (want_ordinal ? 1 : 0));
+  const bool intercept = job.options.form == FitForm::intercept;
+  if (want_mixed) {
+    const MixedOptions o{intercept, job.options.confidence};
+    s.mixed = fit_mixed(rd, o);
+    s.mixed_loocv = leave_one_video_out_mixed(rd, o);
+    cmp.models.push_back(compared_mixed(*s.mixed, *s.mixed_loocv));
+    progress.advance();
+  }
+  if (want_ordinal) {
+    const OrdinalOptions o{job.options.confidence};
+    s.ordinal = fit_ordinal(rd, o);
+    s.ordinal_loocv = leave_one_video_out_ordinal(rd, o);
+    cmp.models.push_back(compared_ordinal(*s.ordinal, *s.ordinal_loocv));
+    progress.advance();
+  }
+  s.comparison = std::move(cmp);
+}
+
+Model written_model(const FitJob& job, const FitSummary& s, const Dataset& data,
+                    std::span<const Rating> ratings, std::span<const ScenarioFit> scenarios) {
+  if (job.model == ModelKind::mixed)
+    return model_from_mixed(*s.mixed, join_ratings(data, ratings), &*s.mixed_loocv);
+  if (job.model == ModelKind::ordinal)
+    return model_from_ordinal(*s.ordinal, join_ratings(data, ratings), &*s.ordinal_loocv);
+  return model_from_fit(s.fit, data, &s.loocv, scenarios);
+}
+
+void validate_model_choice(const FitJob& job) {
+  if (job.model == ModelKind::ols) return;
+  if (job.options.form == FitForm::ridge)
+    throw InputError("", 0, "--form",
+                     "ridge is an OLS form; the mixed and ordinal models take "
+                     "no_intercept (or intercept for mixed)");
+  if (job.model == ModelKind::ordinal && job.options.form == FitForm::intercept)
+    throw InputError("", 0, "--form",
+                     "the ordinal model has no intercept: its thresholds carry the level");
+  if (job.per_scenario)
+    throw InputError("", 0, "--per-scenario", "per-scenario fits are OLS fits (--model ols)");
+}
+
 }  // namespace
 
 FitSummary run_fit(const FitJob& job) {
+  validate_model_choice(job);
   if (job.bootstrap_replicates < 0 || job.bootstrap_replicates == 1)
     throw InputError("--bootstrap: expected 0 (off) or at least 2 replicates");
   const Dataset data = read_labels_csv(job.labels_path);
@@ -207,8 +267,9 @@ FitSummary run_fit(const FitJob& job) {
     s.rater_variance = mean_label_noise_variance(data, ratings);
     s.residual_variance = s.fit.sigma * s.fit.sigma;
   }
+  fit_rater_models(job, data, ratings, s);
 
-  Model model = model_from_fit(s.fit, data, &s.loocv, scenarios);
+  Model model = written_model(job, s, data, ratings, scenarios);
   model.name = "fit of " + std::filesystem::path(job.labels_path).filename().string();
   const auto model_path = job.out_dir / "model.json";
   write_file_atomic(model_path, model_to_json(model));
@@ -338,6 +399,8 @@ FitSummary run_fit(const FitJob& job) {
         "explain (scenario, crowd, what the viewers saw beyond the parameters).");
   }
 
+  if (s.comparison) add_model_comparison(doc, *s.comparison);
+
   if (!scenarios.empty()) {
     doc.heading("Per-scenario fits");
     Table t{{"scenario", "n"}, {}, {}};
@@ -369,7 +432,13 @@ FitSummary run_fit(const FitJob& job) {
   }
   pv.right_align = {false, false, true, true, true, true, true};
   doc.table(pv);
-  doc.paragraph("Machine-readable: model.json (format pdmkit-pdm-model, version 1) and loocv.csv.");
+  doc.paragraph(job.model == ModelKind::ols
+                    ? std::string("Machine-readable: model.json (format pdmkit-pdm-model, "
+                                  "version 1) and loocv.csv.")
+                    : "Machine-readable: model.json (format pdmkit-pdm-model, version 1, form " +
+                          model_form_text(model) +
+                          ": the model of the section Rater-aware models) and loocv.csv "
+                          "(the OLS fit's).");
 
   s.written = {model_path, loocv_path};
   const auto report_files = write_report(doc, job.out_dir);

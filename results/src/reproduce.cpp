@@ -326,6 +326,7 @@ StageResult stage_fit(Context& c) {
   job.bootstrap_replicates = c.sizes.bootstrap;
   job.seed = c.options.seed;
   job.out_dir = c.at("fit");
+  job.compare_models = true;  // the report's section "Rater-aware models"
   const FitSummary s = run_fit(job);
   Json coefficients = Json::array();
   for (size_t j = 0; j < s.fit.coefficients.size(); ++j) {
@@ -359,7 +360,8 @@ StageResult stage_fit(Context& c) {
                {"loocv_rmse", s.loocv.rmse},
                {"bootstrap_replicates", c.sizes.bootstrap},
                {"confidence", job.options.confidence},
-               {"videos", videos}};
+               {"videos", videos},
+               {"rater_models", comparison_to_json(*s.comparison)}};
   write_json(c.at("fit/summary.json"), summary);
   return {{"fit"},
           {},
@@ -600,7 +602,9 @@ std::vector<Stage> make_stages() {
        [](const Context& c) { return c.options.ratings; }, stage_import});
   s.push_back({"fit", "fit the PDM (LOOCV, bootstrap)",
                [](const Context& c) {
-                 return Json{{"seed", c.options.seed}, {"bootstrap", c.sizes.bootstrap}};
+                 return Json{{"seed", c.options.seed},
+                             {"bootstrap", c.sizes.bootstrap},
+                             {"models", "ols mixed ordinal"}};
                },
                [](const Context&) {
                  return std::vector<std::string>{"labels/labels.csv", "labels/ratings.csv"};

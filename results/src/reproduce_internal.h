@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "pdm/results/model_comparison.h"
 #include "pdm/results/reproduce.h"
 
 namespace pdm::results::reproduce_detail {
@@ -32,6 +33,11 @@ Json read_json_file(const std::filesystem::path& path);
 struct TimingInfo {
   std::vector<StageReport> stages;
 };
+
+/// The rater-aware model comparison as the fit stage stores it in fit/summary.json
+/// ("rater_models") and the report reads it back.
+Json comparison_to_json(const ModelComparison& comparison);
+ModelComparison comparison_from_json(const Json& json);
 
 /// The report stage: reads the stages' summaries under `run`, writes run/report/ (everything
 /// but timing.*). Returns the files written, relative to `run`.

@@ -247,6 +247,34 @@ void loocv_section(Document& doc, const Inputs& in) {
               c});
 }
 
+Json coefficient_json(const regression::Coefficient& c) {
+  return {{"key", c.key},
+          {"estimate", c.estimate},
+          {"std_error", c.std_error},
+          {"ci_low", c.ci_low},
+          {"ci_high", c.ci_high}};
+}
+
+regression::Coefficient coefficient_of(const Json& j) {
+  regression::Coefficient c;
+  c.key = j["key"].get<std::string>();
+  c.estimate = j["estimate"].get<double>();
+  c.std_error = j["std_error"].get<double>();
+  c.t_value = c.estimate / c.std_error;
+  c.ci_low = j["ci_low"].get<double>();
+  c.ci_high = j["ci_high"].get<double>();
+  return c;
+}
+
+void rater_models_section(Document& doc, const Inputs& in) {
+  add_model_comparison(doc, comparison_from_json(in.fit["rater_models"]));
+  doc.paragraph(
+      "With synthetic ratings the three models see the panel's truth through different "
+      "lenses: the panel's answers are Beta-Binomial, not a cumulative link model, so the "
+      "CLMM's latent coefficients have no true value here and only its implied slopes compare "
+      "with D; its intervals ignore the video effect, which the LMM models.");
+}
+
 void trajectories_section(Document& doc, const Inputs& in, const fs::path& report) {
   doc.heading("Trajectories (paper, Figure \"trajectories\")");
   for (const auto& [code, name] : std::vector<std::pair<std::string, std::string>>{
@@ -520,6 +548,7 @@ std::vector<std::string> write_reproduce_report(const fs::path& run,
   ranges_section(doc, in);
   coefficients_section(doc, in);
   loocv_section(doc, in);
+  rater_models_section(doc, in);
   reliability_section(doc, in);
   trajectories_section(doc, in, report);
   exit_section(doc, in, report);
@@ -531,6 +560,67 @@ std::vector<std::string> write_reproduce_report(const fs::path& run,
   write_report(doc, report, "index");
   fs::rename(report / "index.md", report / "report.md");
   return {"report"};
+}
+
+Json comparison_to_json(const ModelComparison& c) {
+  Json models = Json::array();
+  for (const auto& m : c.models) {
+    Json coefficients = Json::array(), thresholds = Json::array(), variances = Json::array();
+    for (const auto& k : m.coefficients)
+      coefficients.push_back(coefficient_json(k));
+    for (const auto& k : m.thresholds)
+      thresholds.push_back(coefficient_json(k));
+    for (const auto& v : m.variances)
+      variances.push_back({{"group", v.group},
+                           {"levels", v.levels},
+                           {"variance", v.variance},
+                           {"sd", v.sd},
+                           {"share", v.share}});
+    Json row{{"kind", m.kind},
+             {"coefficients", coefficients},
+             {"thresholds", thresholds},
+             {"variances", variances},
+             {"loocv_mae", m.loocv_mae},
+             {"loocv_rmse", m.loocv_rmse},
+             {"interval", m.interval},
+             {"evaluations", m.evaluations},
+             {"gradient_norm", m.gradient_norm}};
+    if (m.implied_slopes) row["implied_slopes"] = *m.implied_slopes;
+    models.push_back(row);
+  }
+  return {{"confidence", c.confidence}, {"videos", c.videos},
+          {"raters", c.raters},         {"rater_video_cells", c.rater_video_cells},
+          {"answers", c.answers},       {"models", models}};
+}
+
+ModelComparison comparison_from_json(const Json& j) {
+  ModelComparison c;
+  c.confidence = j["confidence"].get<double>();
+  c.videos = j["videos"].get<int>();
+  c.raters = j["raters"].get<int>();
+  c.rater_video_cells = j["rater_video_cells"].get<int>();
+  c.answers = j["answers"].get<int>();
+  for (const auto& row : j["models"]) {
+    ComparedModel m;
+    m.kind = row["kind"].get<std::string>();
+    for (const auto& k : row["coefficients"])
+      m.coefficients.push_back(coefficient_of(k));
+    for (const auto& k : row["thresholds"])
+      m.thresholds.push_back(coefficient_of(k));
+    for (const auto& v : row["variances"])
+      m.variances.push_back({v["group"].get<std::string>(), v["levels"].get<int>(),
+                             v["variance"].get<double>(), v["sd"].get<double>(),
+                             v["share"].get<double>()});
+    m.loocv_mae = row["loocv_mae"].get<double>();
+    m.loocv_rmse = row["loocv_rmse"].get<double>();
+    m.interval = row["interval"].get<std::string>();
+    m.evaluations = row["evaluations"].get<int>();
+    m.gradient_norm = row["gradient_norm"].get<double>();
+    if (row.contains("implied_slopes"))
+      m.implied_slopes = row["implied_slopes"].get<std::array<double, 5>>();
+    c.models.push_back(std::move(m));
+  }
+  return c;
 }
 
 void write_timing_report(const fs::path& run, const TimingInfo& timing) {

@@ -9,6 +9,7 @@
 
 #include "pdm/regression/fit.h"
 #include "pdm/regression/model.h"
+#include "pdm/results/model_comparison.h"
 
 namespace pdm::results {
 
@@ -20,6 +21,11 @@ struct FitJob {
   int bootstrap_replicates = 1000;  ///< 0 = no bootstrap
   std::uint64_t seed = 1;
   std::filesystem::path out_dir;
+  /// The model written to model.json. mixed and ordinal need ratings; the report then adds
+  /// the comparison with the OLS fit ("Rater-aware models").
+  regression::ModelKind model = regression::ModelKind::ols;
+  /// Fit all three models and compare them (needs ratings); model.json stays `model`'s.
+  bool compare_models = false;
 };
 
 struct FitSummary {
@@ -29,6 +35,11 @@ struct FitSummary {
   /// Share of the residual variance explained by rater sampling noise of the labels (needs
   /// ratings); the rest is between-video variation the parameters do not explain.
   std::optional<double> rater_variance, residual_variance;
+  std::optional<regression::MixedFit> mixed;
+  std::optional<regression::RaterLoocv> mixed_loocv;
+  std::optional<regression::OrdinalFit> ordinal;
+  std::optional<regression::RaterLoocv> ordinal_loocv;
+  std::optional<ModelComparison> comparison;  ///< when a rater-aware model was fitted
   std::vector<std::filesystem::path> written;
 };
 
