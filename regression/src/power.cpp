@@ -21,12 +21,13 @@ std::optional<int> WidthCurve::participants_for(double width) const {
   const double room = width * width - a;
   if (!(room > 0)) return std::nullopt;
   if (b <= 0) return 1;
-  auto n = static_cast<long long>(std::ceil(b / room));
-  while (n > 1 && predict(static_cast<double>(n - 1)) <= width)
-    --n;  // ceil() may overshoot by one in the last bit
-  while (predict(static_cast<double>(n)) > width)
-    ++n;
-  return static_cast<int>(std::min<long long>(n, 1'000'000'000));
+  const double exact = b / room;
+  if (exact > 1e9) return std::nullopt;  // a billion participants: not a study
+  auto n = std::max(1, static_cast<int>(std::ceil(exact)));
+  // ceil() of the rounded quotient may be one off in either direction.
+  if (n > 1 && predict(n - 1) <= width) --n;
+  if (predict(n) > width) ++n;
+  return n;
 }
 
 const WidthCurve& PowerResult::curve(const std::string& key, int videos_per_scenario) const {

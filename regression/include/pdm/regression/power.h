@@ -48,7 +48,7 @@ struct WidthCurve {
   double a = 0, b = 0;
   double predict(double participants) const;  ///< sqrt(max(0, a + b / participants))
   /// Smallest participant count with predict(n) <= width; nullopt when a >= width² (more
-  /// participants alone cannot reach it: more videos are needed).
+  /// participants alone cannot reach it: more videos are needed) or it would exceed 1e9.
   std::optional<int> participants_for(double width) const;
 };
 
