@@ -56,14 +56,16 @@ struct Target {
 Target parse_target(const std::string& text, const std::vector<std::string>& keys) {
   const auto eq = text.find('=');
   const std::string key = text.substr(0, eq);
-  const auto width = eq == std::string::npos ? std::nullopt : parse_double(text.substr(eq + 1));
-  if (std::find(keys.begin(), keys.end(), key) == keys.end() || !width || !(*width > 0))
+  double width = 0;  // stays 0 (refused below) when the value is missing or not a number
+  if (eq != std::string::npos)
+    if (const auto value = parse_double(text.substr(eq + 1))) width = *value;
+  if (std::find(keys.begin(), keys.end(), key) == keys.end() || !(width > 0))
     throw InputError("", 0, "--target",
                      "expected KEY=WIDTH with a coefficient key (neighbor_dist, max_neighbors, "
                      "planning_horizon, radius, pref_speed, intercept with --form intercept) and a "
                      "width > 0, got '" +
                          text + "'");
-  return {key, *width};
+  return {key, width};
 }
 
 std::string power_csv(const regression::PowerResult& r, const PowerArgs& a) {
