@@ -16,6 +16,7 @@ add_executable(pdm
   stimuli.cpp
   stimuli_build.cpp
   study.cpp
+  study_serve.cpp
   study_site.cpp
   vehicle.cpp
 )

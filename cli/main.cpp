@@ -28,6 +28,7 @@ void register_all(CLI::App& app) {
   register_render(app);
   register_study(app);
   register_study_site(app);
+  register_study_serve(app);
   register_simulate_raters(app);
   register_fit(app);
   register_model(app);

@@ -9,6 +9,7 @@
 #include "pdm/study/import.h"
 #include "pdm/study/labels.h"
 #include "pdm/study/plan.h"
+#include "pdm/study/progress.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -62,6 +63,7 @@ struct ImportArgs {
   std::string db = "study.db";
   std::string set;
   std::string plan;
+  std::string rules;
 };
 
 void run_import(const ImportArgs& a) {
@@ -70,6 +72,11 @@ void run_import(const ImportArgs& a) {
   if (!a.set.empty()) o.set = a.set;
   if (!a.plan.empty()) o.plan = a.plan;
   const std::vector<std::filesystem::path> files(a.files.begin(), a.files.end());
+  if (!a.rules.empty()) {
+    const study::ExclusionRules rules = study::read_exclusion_rules(a.rules);
+    study::import_files({}, o);  // creates the database when absent
+    study::set_exclusion_rules(a.db, rules);
+  }
   const study::ImportReport r = study::import_files(files, o);
   std::fputs(study::format_import_report(r).c_str(), stdout);
 }
@@ -85,6 +92,8 @@ void register_import(CLI::App& study) {
       ->capture_default_str();
   cmd->add_option("--set", args->set, "stimulus set folder or manifest to store and check against");
   cmd->add_option("--plan", args->plan, "plan.csv to store and check slots/videos against");
+  cmd->add_option("--rules", args->rules,
+                  "exclusion rules (TOML: too fast, not watched, straight-lining) to store");
   cmd->callback([args] { run_import(*args); });
 }
 
@@ -93,6 +102,7 @@ struct LabelArgs {
   bool include_excluded = false;
   std::string out = "labels.csv";
   std::string ratings;
+  std::string rules;
 };
 
 std::string opt(const std::optional<double>& v) {
@@ -105,6 +115,7 @@ void run_labels(const LabelArgs& a) {
   o.include_excluded = a.include_excluded;
   o.labels_csv = a.out;
   if (!a.ratings.empty()) o.ratings_csv = a.ratings;
+  if (!a.rules.empty()) o.rules = study::read_exclusion_rules(a.rules);
   const study::Labels l = study::make_labels(o);
   std::printf("labels: %zu videos -> %s%s; %zu videos without ratings\n", l.videos.size(),
               a.out.c_str(), a.include_excluded ? " (flagged assignments included)" : "",
@@ -132,6 +143,8 @@ void register_labels(CLI::App& study) {
   cmd->add_option("-o,--out", args->out, "labels CSV")->capture_default_str();
   cmd->add_option("--ratings", args->ratings,
                   "also write the ratings in long form (participant,video,item,value)");
+  cmd->add_option("--rules", args->rules,
+                  "exclusion rules file (TOML; stored in the database and applied from then on)");
   cmd->callback([args] { run_labels(*args); });
 }
 

@@ -19,6 +19,7 @@ void register_stimuli(CLI::App& app);  // stimuli.cpp: `stimuli design`
 void register_stimuli_build(CLI::App& app);  // stimuli_build.cpp: `stimuli build|merge|analyse`
 void register_study(CLI::App& app);    // study.cpp: `study plan|import|labels`
 void register_study_site(CLI::App& app);  // study_site.cpp: `study site`
+void register_study_serve(CLI::App& app);  // study_serve.cpp: `study serve|status|participants|exclude`
 void register_fit(CLI::App& app);    // fit.cpp: `fit`
 void register_model(CLI::App& app);  // model.cpp: `model predict|show`
 void register_render(CLI::App& app);  // render.cpp: `render`

@@ -1,5 +1,7 @@
 #include "pdm/common/csv.h"
 
+#include <cctype>
+
 #include "pdm/common/error.h"
 
 namespace pdm {
@@ -20,7 +22,8 @@ std::vector<CsvRecord> parse_csv_records(std::string_view text, std::string_view
   while (i < n) {
     // Record start: skip comment lines and blank lines.
     if (options.comment && text[i] == *options.comment) {
-      while (i < n && text[i] != '\n') ++i;
+      while (i < n && text[i] != '\n')
+        ++i;
       if (i < n) ++i;
       ++line;
       continue;
@@ -64,8 +67,10 @@ std::vector<CsvRecord> parse_csv_records(std::string_view text, std::string_view
                            "unexpected character after closing quote");
       } else {
         while (i < n && text[i] != options.delimiter && text[i] != '\n' && text[i] != '\r') {
-          if (text[i] == '"') field.push_back('"');  // a stray quote inside an unquoted field
-          else field.push_back(text[i]);
+          if (text[i] == '"')
+            field.push_back('"');  // a stray quote inside an unquoted field
+          else
+            field.push_back(text[i]);
           ++i;
         }
       }
@@ -97,13 +102,58 @@ CsvTable parse_csv_table(std::string_view text, std::string_view source,
   return table;
 }
 
+namespace {
+
+// A plain decimal number ("-1", "+2.5", "-3e-2") is read as a number by spreadsheets, not as a
+// formula, so it keeps its sign.
+bool is_plain_number(std::string_view s) {
+  size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  size_t digits = 0;
+  while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])))
+    ++i, ++digits;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])))
+      ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    size_t exponent = 0;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])))
+      ++i, ++exponent;
+    if (exponent == 0) return false;
+  }
+  return i == s.size();
+}
+
+}  // namespace
+
+bool csv_formula_like(std::string_view field) {
+  if (field.empty()) return false;
+  const char c = field.front();
+  if (c == '=' || c == '@' || c == '\t' || c == '\r') return true;
+  return (c == '+' || c == '-') && !is_plain_number(field);
+}
+
 std::string csv_escape(std::string_view field, char delimiter) {
+  std::string text;
+  if (csv_formula_like(field)) {
+    text.reserve(field.size() + 1);
+    text += '\'';
+    text += field;
+    field = text;
+  }
   if (field.find_first_of(std::string{delimiter, '"', '\n', '\r'}) == std::string_view::npos)
     return std::string(field);
   std::string out = "\"";
   for (char c : field) {
-    if (c == '"') out += "\"\"";
-    else out.push_back(c);
+    if (c == '"')
+      out += "\"\"";
+    else
+      out.push_back(c);
   }
   out += '"';
   return out;

@@ -58,6 +58,24 @@ class ExportReader {
   std::string where_;
 };
 
+// The `viewing` object of a rating (docs/formats.md "Site export"); plays_started replaces the
+// older `plays` count.
+void read_viewing(const Json& v, const ExportReader& r, const std::string& at, RatingAnswer& a) {
+  if (!v.is_object()) r.fail(at.substr(0, at.size() - 1), "expected an object");
+  constexpr int kDayMs = 86400000;
+  auto count = [&](const char* key, int hi) -> std::optional<std::int64_t> {
+    const auto n = r.integer(v, key, at + key, 0, hi);
+    return n ? std::optional<std::int64_t>(*n) : std::nullopt;
+  };
+  if (auto started = r.integer(v, "plays_started", at + "plays_started", 0, 1000000))
+    a.plays = started;
+  a.viewing.plays_ended = count("plays_ended", 1000000);
+  a.viewing.time_on_screen_ms = count("time_on_screen_ms", kDayMs);
+  a.viewing.response_time_ms = count("response_time_ms", kDayMs);
+  a.viewing.seeks = count("seeks", 1000000);
+  a.viewing.duration_ms = count("duration_ms", kDayMs);
+}
+
 SlotResponse read_export(const Json& j, const ExportReader& r) {
   if (!j.is_object()) r.fail("", "expected a JSON object");
   if (r.text(j, "format", "format", true) != "pdmkit-site-export")
@@ -71,6 +89,8 @@ SlotResponse read_export(const Json& j, const ExportReader& r) {
   s.participant = r.text(j, "participant", "participant", true);
   if (s.participant.empty()) r.fail("participant", "empty");
   const std::string session = r.text(j, "session_id", "session_id", false);
+  s.session_id = session;
+  s.study_id = r.text(j, "study_id", "study_id", false);
   s.slot = r.integer(j, "slot", "slot", 1, 100000000).value_or(0);
   if (s.slot == 0) r.fail("slot", "missing");
   s.assignment_id =
@@ -91,6 +111,7 @@ SlotResponse read_export(const Json& j, const ExportReader& r) {
       a.values[k] = r.integer(e, item, at + item, 1, 5);
     }
     a.plays = r.integer(e, "plays", at + "plays", 0, 1000000);
+    if (const Json* v = r.find(e, "viewing")) read_viewing(*v, r, at + "viewing.", a);
     s.ratings.push_back(std::move(a));
   }
   std::sort(s.ratings.begin(), s.ratings.end(),

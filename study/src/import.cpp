@@ -71,7 +71,6 @@ Context load_context(Db& db) {
 }
 
 void store_manifest(Db& db, const Manifest& m) {
-  Transaction t(db);
   db.exec("DELETE FROM stimuli");
   Stmt ins(
       db,
@@ -89,7 +88,6 @@ void store_manifest(Db& db, const Manifest& m) {
     ins.bind(16, e.video).bind(17, e.video_sha256).bind(18, ord++);
     ins.run();
   }
-  t.commit();
 }
 
 void store_plan(Db& db, const Plan& plan, const std::string& file) {
@@ -103,7 +101,6 @@ void store_plan(Db& db, const Plan& plan, const std::string& file) {
                          "video " + v + " is not a question video of " + slot.scenario +
                              " in the database's stimulus set");
     }
-  Transaction t(db);
   db.exec("DELETE FROM plan_slots");
   Stmt ins(db, "INSERT INTO plan_slots (slot, scenario, videos) VALUES (?1, ?2, ?3)");
   for (const auto& slot : plan.slots) {
@@ -112,7 +109,41 @@ void store_plan(Db& db, const Plan& plan, const std::string& file) {
       videos += (videos.empty() ? "" : ";") + v;
     ins.bind(1, slot.slot).bind(2, slot.scenario).bind(3, videos).run();
   }
-  t.commit();
+}
+
+// A stimulus set or plan stored after the answers: every video already imported is checked
+// against it as a new import would be, and each assignment expects its plan slot's videos.
+void recheck_imported(Db& db, const Context& c) {
+  Stmt q(db, R"sql(
+SELECT a.assignment_id, a.slot, a.scenario, p.position, p.video, f.path FROM positions p
+JOIN assignments a USING (assignment_id) JOIN import_files f ON f.id = a.file_id
+WHERE p.video IS NOT NULL ORDER BY a.file_id, a.row, p.position)sql");
+  while (q.step()) {
+    const std::string assignment = q.text(0), scenario = q.text(2), video = q.text(4);
+    const int slot = q.is_null(1) ? 0 : static_cast<int>(q.int64(1));
+    const std::string where = "assignment " + assignment + " position " +
+                              std::to_string(q.int64(3)) + " (imported from " + q.text(5) + ")";
+    if (!c.question_scenario.empty()) {
+      auto it = c.question_scenario.find(video);
+      if (it == c.question_scenario.end())
+        throw InputError(db.path(), 0, where,
+                         "video \"" + video + "\" is not a question video of the stimulus set");
+      if (!scenario.empty() && it->second != scenario)
+        throw InputError(db.path(), 0, where,
+                         "video " + video + " belongs to " + it->second + ", not " + scenario);
+    }
+    if (c.plan.empty()) continue;
+    auto slot_it = c.plan.find(slot);
+    if (slot_it == c.plan.end())
+      throw InputError(db.path(), 0, where, "slot " + std::to_string(slot) + " is not in the plan");
+    const auto& videos = slot_it->second;
+    if (std::find(videos.begin(), videos.end(), video) == videos.end())
+      throw InputError(db.path(), 0, where,
+                       "video \"" + video + "\" is not in plan slot " + std::to_string(slot));
+  }
+  Stmt expect(db, "UPDATE assignments SET expected_videos = ?1 WHERE slot = ?2");
+  for (const auto& [slot, videos] : c.plan)
+    expect.bind(1, static_cast<int>(videos.size())).bind(2, slot).run();
 }
 
 // Checks video ids and slot against the stimulus set and plan; returns the expected number of
@@ -189,8 +220,9 @@ void insert_assignment(Db& db, std::int64_t file_id, const Parsed& p, int expect
   Stmt a(db,
          "INSERT INTO assignments (assignment_id, file_id, row, line, source, participant, hit_id, "
          "status, slot, scenario, expected_videos, accept_time_utc, submit_time_utc, work_time_s, "
-         "attention_passed, attention_response, age, gender, requester_feedback) VALUES "
-         "(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19)");
+         "attention_passed, attention_response, age, gender, requester_feedback, study_id, "
+         "session_id) VALUES "
+         "(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19,?20,?21)");
   a.bind(1, r.assignment_id).bind(2, file_id).bind(3, static_cast<std::int64_t>(p.row));
   a.bind(4, static_cast<std::int64_t>(p.line)).bind(5, r.source).bind(6, r.participant);
   a.bind(7, r.hit_id).bind(8, r.status);
@@ -209,10 +241,21 @@ void insert_assignment(Db& db, std::int64_t file_id, const Parsed& p, int expect
   else
     a.bind_null(15);
   a.bind(16, r.attention_response).bind(17, r.age).bind(18, r.gender);
-  a.bind(19, r.requester_feedback).run();
+  a.bind(19, r.requester_feedback);
+  auto text_or_null = [&](int i, const std::string& v) {
+    if (v.empty())
+      a.bind_null(i);
+    else
+      a.bind(i, v);
+  };
+  text_or_null(20, r.source == "mturk" ? r.hit_id : r.study_id);
+  text_or_null(21, r.source == "mturk" ? r.assignment_id : r.session_id);
+  a.run();
 
   Stmt pos(db,
-           "INSERT INTO positions (assignment_id, position, video, plays) VALUES (?1,?2,?3,?4)");
+           "INSERT INTO positions (assignment_id, position, video, plays, plays_ended, "
+           "time_on_screen_ms, response_time_ms, seeks, duration_ms) VALUES "
+           "(?1,?2,?3,?4,?5,?6,?7,?8,?9)");
   Stmt resp(db,
             "INSERT INTO responses (file_id, row, assignment_id, participant, slot, video, "
             "position, item, value) VALUES (?1,?2,?3,?4,?5,?6,?7,?8,?9)");
@@ -222,7 +265,9 @@ void insert_assignment(Db& db, std::int64_t file_id, const Parsed& p, int expect
       pos.bind_null(3);
     else
       pos.bind(3, rating.video);
-    pos.bind(4, rating.plays).run();
+    const ViewingData& v = rating.viewing;
+    pos.bind(4, rating.plays).bind(5, v.plays_ended).bind(6, v.time_on_screen_ms);
+    pos.bind(7, v.response_time_ms).bind(8, v.seeks).bind(9, v.duration_ms).run();
     if (rating.video.empty()) continue;
     for (size_t i = 0; i < kRatingItems.size(); ++i) {
       if (!rating.values[i]) continue;
@@ -235,38 +280,6 @@ void insert_assignment(Db& db, std::int64_t file_id, const Parsed& p, int expect
       resp.bind(6, rating.video).bind(7, rating.position).bind(8, kRatingItems[i]);
       resp.bind(9, *rating.values[i]).run();
     }
-  }
-}
-
-// Flags are recomputed from all assignments after every import (so "duplicate worker" looks
-// across files): rejected; duplicate_worker (every assignment of a participant after their
-// first, by import order); attention_failed; incomplete (fewer fully rated videos than the
-// slot has, or no attention answer).
-void recompute_exclusions(Db& db) {
-  db.exec("DELETE FROM exclusions");
-  Stmt q(db, R"sql(
-SELECT a.assignment_id, a.participant, a.status, a.attention_passed, a.expected_videos,
-       (SELECT count(*) FROM positions p WHERE p.assignment_id = a.assignment_id
-          AND p.video IS NOT NULL AND
-          (SELECT count(*) FROM responses r WHERE r.assignment_id = p.assignment_id
-             AND r.position = p.position) = 4)
-FROM assignments a ORDER BY a.file_id, a.row, a.assignment_id)sql");
-  Stmt ins(db, "INSERT INTO exclusions (assignment_id, reason, detail) VALUES (?1, ?2, ?3)");
-  std::map<std::string, std::string> first_of;
-  while (q.step()) {
-    const std::string id = q.text(0), participant = q.text(1), status = q.text(2);
-    auto flag = [&](const char* reason, const std::string& detail) {
-      ins.bind(1, id).bind(2, reason).bind(3, detail).run();
-    };
-    if (status == "Rejected") flag("rejected", "AssignmentStatus Rejected");
-    auto [it, fresh] = first_of.emplace(participant, id);
-    if (!fresh) flag("duplicate_worker", participant + " first seen in " + it->second);
-    if (!q.is_null(3) && q.int64(3) == 0) flag("attention_failed", "attention check failed");
-    const std::int64_t expected = q.int64(4), complete = q.int64(5);
-    if (complete < expected || q.is_null(3))
-      flag("incomplete", std::to_string(complete) + " of " + std::to_string(expected) +
-                             " videos fully rated" +
-                             (q.is_null(3) ? ", attention check not answered" : ""));
   }
 }
 
@@ -329,7 +342,7 @@ void import_one(Db& db, const Context& ctx, const std::filesystem::path& path,
          "UPDATE import_files SET assignments_added = ?1, assignments_already_present = ?2 WHERE "
          "id = ?3");
   u.bind(1, fi.assignments_added).bind(2, fi.assignments_already_present).bind(3, file_id).run();
-  recompute_exclusions(db);
+  detail::recompute_exclusions(db);
   t.commit();
   report.files.push_back(fi);
 }
@@ -358,8 +371,18 @@ ImportReport import_files(std::span<const std::filesystem::path> files,
                           const ImportOptions& options) {
   Db db(options.db);
   detail::ensure_study_schema(db);
-  if (options.set) store_manifest(db, read_manifest(*options.set));
-  if (options.plan) store_plan(db, read_plan(*options.plan), options.plan->string());
+  if (options.set || options.plan) {
+    std::optional<Manifest> manifest;
+    std::optional<Plan> plan;
+    if (options.set) manifest = read_manifest(*options.set);
+    if (options.plan) plan = read_plan(*options.plan);
+    Transaction t(db);
+    if (manifest) store_manifest(db, *manifest);
+    if (plan) store_plan(db, *plan, options.plan->string());
+    recheck_imported(db, load_context(db));
+    detail::recompute_exclusions(db);
+    t.commit();
+  }
   const Context ctx = load_context(db);
   ImportReport report;
   report.videos_checked = !ctx.question_scenario.empty() || !ctx.plan.empty();

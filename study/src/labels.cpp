@@ -212,6 +212,12 @@ Labels make_labels(const LabelOptions& o) {
     throw InputError(o.db.string(), 0, "", "no such study database (run `pdm study import` first)");
   Db db(o.db);
   detail::ensure_study_schema(db);
+  {
+    detail::Transaction t(db);
+    if (o.rules) detail::store_exclusion_rules(db, *o.rules);
+    detail::recompute_exclusions(db);
+    t.commit();
+  }
   std::vector<VideoInfo> videos;
   {
     Stmt s(

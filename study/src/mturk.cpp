@@ -160,6 +160,20 @@ std::vector<int> rating_positions(const Keys& keys, std::string_view prefix) {
   return out;
 }
 
+// The page's viewing fields (Answer.r<k>_plays_ended, ..._duration_ms); absent in older batches.
+void read_viewing(const RowFields& f, const std::string& p, ViewingData& v) {
+  constexpr int kDayMs = 86400000;
+  auto field = [&](const char* name, int hi) -> std::optional<std::int64_t> {
+    const auto n = parse_rating(f, p + name, 0, hi);
+    return n ? std::optional<std::int64_t>(*n) : std::nullopt;
+  };
+  v.plays_ended = field("plays_ended", 1000000);
+  v.time_on_screen_ms = field("time_on_screen_ms", kDayMs);
+  v.response_time_ms = field("response_time_ms", kDayMs);
+  v.seeks = field("seeks", 1000000);
+  v.duration_ms = field("duration_ms", kDayMs);
+}
+
 SlotResponse read_row(const RowFields& f, const std::vector<int>& positions) {
   SlotResponse r;
   r.source = "mturk";
@@ -202,6 +216,7 @@ SlotResponse read_row(const RowFields& f, const std::vector<int>& positions) {
     for (size_t i = 0; i < kRatingItems.size(); ++i)
       a.values[i] = parse_rating(f, p + std::string(kRatingItems[i]), 1, 5);
     a.plays = parse_rating(f, p + "plays", 0, 1000000);
+    read_viewing(f, p, a.viewing);
     r.ratings.push_back(std::move(a));
   }
   const std::string att = f.answer("attention_passed");
@@ -367,8 +382,10 @@ std::string format_mturk_batch_results(std::span<const SlotResponse> responses,
   header.emplace_back("Approve");
   header.emplace_back("Reject");
 
+  // Every cell quoted, as MTurk writes them; a formula-like cell gets csv_escape's leading '.
   auto append_quoted = [](std::string& out, std::string_view v) {
     out += '"';
+    if (csv_formula_like(v)) out += '\'';
     for (char c : v) {
       if (c == '"') out += '"';
       out += c;

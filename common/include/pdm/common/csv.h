@@ -36,7 +36,14 @@ std::vector<CsvRecord> parse_csv_records(std::string_view text, std::string_view
 CsvTable parse_csv_table(std::string_view text, std::string_view source,
                          const CsvOptions& options = {});
 
-/// Quotes a field when it holds the delimiter, a quote or a line break.
+/// True for a cell a spreadsheet would run as a formula: one starting with `=`, `+`, `-`, `@`,
+/// tab or carriage return, except a plain decimal number such as `-1.5`.
+bool csv_formula_like(std::string_view field);
+
+/// The field as one CSV cell: a formula-like field (csv_formula_like) gets a leading `'` so
+/// spreadsheets show it as text (formula injection, OWASP "CSV Injection"); the cell is quoted
+/// when it holds the delimiter, a quote or a line break. Every CSV pdmkit writes goes through
+/// this.
 std::string csv_escape(std::string_view field, char delimiter = ',');
 
 }  // namespace pdm

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pdm/common/motion_parameters.h"
+#include "pdm/study/progress.h"
 
 namespace pdm::study {
 
@@ -70,11 +71,13 @@ struct LabelOptions {
   bool include_excluded = false;  ///< also use flagged assignments
   std::optional<std::filesystem::path> labels_csv;
   std::optional<std::filesystem::path> ratings_csv;  ///< long form participant,video,item,value
+  /// Exclusion rules to store before labelling (else the stored ones, else the defaults).
+  std::optional<ExclusionRules> rules;
 };
 
-/// Reads the database's question stimuli and responses (flagged assignments left out unless
-/// include_excluded), computes labels, stores them (tables labels, reliability) and writes the
-/// requested CSVs atomically.
+/// Recomputes the flags (pdm/study/progress.h rules), reads the database's question stimuli and
+/// responses (flagged assignments left out unless include_excluded), computes labels, stores them
+/// (tables labels, reliability) and writes the requested CSVs atomically.
 Labels make_labels(const LabelOptions& options);
 
 std::string labels_csv_text(const Labels& labels, bool include_excluded);

@@ -15,12 +15,23 @@ namespace pdm::study {
 inline constexpr std::array<std::string_view, 4> kRatingItems{"submissive", "withdrawn", "dominant",
                                                               "confident"};
 
+/// How a video was watched (site pages and the server; absent for MTurk batch CSVs).
+struct ViewingData {
+  std::optional<std::int64_t> plays_ended;        ///< `ended` events of the question video
+  std::optional<std::int64_t> time_on_screen_ms;  ///< trial start to submit
+  std::optional<std::int64_t> response_time_ms;   ///< first rating click to submit
+  std::optional<std::int64_t> seeks;              ///< `seeking` events
+  std::optional<std::int64_t> duration_ms;        ///< the question video's length
+};
+
 /// The answers given for the video at one position of a slot.
 struct RatingAnswer {
   int position = 0;                          ///< 1-based presentation position
   std::string video;                         ///< video id shown ("" when missing)
   std::array<std::optional<int>, 4> values;  ///< kRatingItems order; nullopt = not answered
-  std::optional<int> plays;                  ///< times the question video was started
+  std::optional<int> plays;  ///< plays the participant started (site exports before viewing:
+                             ///< every start, the autoplay included)
+  ViewingData viewing;
   bool complete() const {
     if (video.empty()) return false;
     for (const auto& v : values)
@@ -48,6 +59,8 @@ struct SlotResponse {
   std::optional<std::int64_t> submit_time_utc_s;
   std::optional<long> work_time_s;
   std::string requester_feedback;
+  std::string study_id;    ///< Prolific STUDY_ID, MTurk HITId
+  std::string session_id;  ///< Prolific SESSION_ID, MTurk AssignmentId
 };
 
 }  // namespace pdm::study
