@@ -13,7 +13,7 @@ namespace {
 
 struct SiteArgs {
   std::string set_dir, plan, out, web_dir, mode_default = "local", prolific_code, attention,
-                                           data_url, site_url, consent,
+                                           data_url, site_url, consent, instructions, practice,
                                            title = "Walking behaviour study";
   bool copy_media = false;
 };
@@ -34,6 +34,8 @@ void run_site(const SiteArgs& a) {
   o.data_url = a.data_url;
   o.site_url = a.site_url;
   o.consent_html = a.consent;
+  o.instructions_html = a.instructions;
+  o.practice_video = a.practice;
   o.title = a.title;
   o.copy_media = a.copy_media;
 
@@ -73,11 +75,17 @@ void register_study_site(CLI::App& app) {
                   "attention check as \"text|expected answer\" (answer 1-5 or a scale label: "
                   "asked as a Likert row; otherwise a text field); default: choose \"Agree\"");
   cmd->add_option("--data-url", args->data_url,
-                  "Prolific mode: POST the site export JSON here before the redirect (https)");
+                  "static Prolific mode: POST the site export JSON here before the redirect "
+                  "(https); not needed with `pdm study serve`");
   cmd->add_option("--site-url", args->site_url,
                   "public https address of index.html, used in mturk/layout.html and "
                   "mturk/external_question.xml (default: a placeholder)");
   cmd->add_option("--consent", args->consent, "HTML fragment file for the consent page");
+  cmd->add_option("--instructions", args->instructions,
+                  "HTML fragment file for the instructions page after consent (default: "
+                  "pdmkit's explanation of the reference and question views)");
+  cmd->add_option("--practice", args->practice,
+                  "question video id of the set shown once as a practice screen (not stored)");
   cmd->add_option("--title", args->title, "page title")->capture_default_str();
   cmd->add_option("--web-dir", args->web_dir,
                   "pdmkit's web/ folder with site/ and node_modules/ (default: $PDM_WEB_DIR, "

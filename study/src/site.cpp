@@ -66,15 +66,29 @@ constexpr Item kItems[] = {{"submissive", "Submissive"},
 
 constexpr std::string_view kDefaultConsent =
     "<h2>Walking behaviour study</h2>"
-    "<p>In this study you will watch short computer-animated videos of people walking and rate "
-    "the <strong>highlighted person</strong>. Each screen shows a <em>reference video</em> (left) "
-    "and a <em>question video</em> (right). Watch both; you may replay them as often as you "
-    "like. Then say how well each of four words describes the highlighted person in the question "
-    "video.</p>"
+    "<p>In this study you will watch short computer-animated videos of people walking and say "
+    "how you see one of them.</p>"
     "<p>The study takes about ten minutes. Your answers are stored without your name and used "
     "for research only. You may stop at any time by closing this page.</p>"
     "<p>By clicking the button below you confirm that you are at least 18 years old and agree to "
     "take part.</p>";
+
+/// What a rating screen shows and what to rate; replaced only by --instructions.
+constexpr std::string_view kDefaultInstructions =
+    "<h2>How it works</h2>"
+    "<p>Each screen shows one video with two views of the same scene, side by side, playing "
+    "together:</p>"
+    "<ul><li>the <strong>reference</strong> view (left half): the highlighted person walks in "
+    "an ordinary way; this view is the same on every screen;</li>"
+    "<li>the <strong>question</strong> view (right half): the same scene, with the highlighted "
+    "person walking in their own way.</li></ul>"
+    "<p>Watch both views; you may replay the video as often as you like. Then say how well each "
+    "of four words (Submissive, Withdrawn, Dominant, Confident) describes the highlighted person "
+    "in the question view, from <em>Strongly Disagree</em> to <em>Strongly Agree</em>.</p>";
+
+constexpr std::string_view kAfterPractice =
+    "<p>That was the practice screen; its answer is not used.</p>"
+    "<p>The study starts now. Every screen works the same way.</p>";
 
 std::string lower(std::string_view s) {
   std::string out(s);
@@ -230,12 +244,21 @@ struct MediaFile {
 /// The media a plan needs: each slot's question videos and its scenario's reference video,
 /// checked against the manifest (file present, SHA-256 when recorded).
 std::vector<MediaFile> collect_media(const Manifest& manifest, const Plan& plan,
-                                     const fs::path& set_dir, const fs::path& manifest_file,
+                                     const std::string& practice_video, const fs::path& set_dir,
+                                     const fs::path& manifest_file,
                                      std::vector<std::string>& warnings) {
   std::set<std::string> ids;
   for (const auto& s : plan.slots) {
     ids.insert(reference_video_id(s.scenario));
     ids.insert(s.videos.begin(), s.videos.end());
+  }
+  if (!practice_video.empty()) {
+    const ManifestEntry* e = manifest.find(practice_video);
+    if (!e || e->role != VideoRole::question)
+      throw InputError(manifest_file.string(), 0, "--practice",
+                       "expected the id of a question video of the stimulus set, got \"" +
+                           practice_video + "\"");
+    ids.insert(practice_video);
   }
   std::vector<MediaFile> media;
   int unhashed = 0;
@@ -281,9 +304,13 @@ Json texts_json(const SiteOptions& o, std::vector<std::string>& warnings) {
   } else {
     t["consent_html"] = read_file(o.consent_html);
   }
+  t["instructions_html"] = o.instructions_html.empty() ? std::string(kDefaultInstructions)
+                                                       : read_file(o.instructions_html);
+  t["instructions_label"] = "Start";
+  t["after_practice_html"] = std::string(kAfterPractice);
   t["start_label"] = "I agree, start the study";
   t["rating_prompt_html"] =
-      "The highlighted person in the <strong>question video</strong> (right) is:";
+      "The highlighted person in the <strong>question</strong> view (right) is:";
   t["gender_options"] = {"female", "male", "non-binary", "self-described / other",
                          "prefer not to say"};
   return t;
@@ -339,6 +366,10 @@ Json config_json(const SiteOptions& o, const Plan& plan, const std::vector<Media
   }
   c["references"] = refs;
   c["videos"] = videos;
+  if (o.practice_video.empty())
+    c["practice"] = nullptr;
+  else
+    c["practice"] = {{"video", o.practice_video}, {"file", file_of.at(o.practice_video)}};
   c["slots"] = slots;
   c["libraries"] = libraries;
   return c;
@@ -413,14 +444,25 @@ void check_options(const SiteOptions& o, std::vector<std::string>& warnings) {
     throw InputError("", 0, "--attention", "expected \"text|expected answer\"");
   if (!o.consent_html.empty() && !fs::is_regular_file(o.consent_html))
     throw InputError(o.consent_html.string(), 0, "--consent", "file not found");
-  if (o.mode_default == SiteMode::prolific && o.prolific_code.empty())
+  if (!o.instructions_html.empty() && !fs::is_regular_file(o.instructions_html))
+    throw InputError(o.instructions_html.string(), 0, "--instructions", "file not found");
+  if (o.mode_default == SiteMode::prolific && o.prolific_code.empty() && o.data_url.empty())
+    warnings.push_back(
+        "default mode is prolific without --prolific-code and --data-url: serve the site with "
+        "`pdm study serve --prolific-code CODE`, else answers are stored nowhere and "
+        "participants get no completion redirect");
+  else if (o.mode_default == SiteMode::prolific && o.prolific_code.empty())
     warnings.push_back(
         "default mode is prolific but no --prolific-code is set: participants "
         "get no completion redirect");
-  if (o.mode_default == SiteMode::prolific && o.data_url.empty())
+  else if (o.mode_default == SiteMode::prolific && o.data_url.empty())
     warnings.push_back(
-        "default mode is prolific but no --data-url is set: answers are not "
-        "stored anywhere");
+        "default mode is prolific but no --data-url is set: answers are not stored anywhere "
+        "unless the site is served by `pdm study serve`");
+  if (!o.prolific_code.empty())
+    warnings.push_back(
+        "--prolific-code puts the completion code into the public study.json and index.html; "
+        "with `pdm study serve` give it to the server (--prolific-code there) instead");
   if (o.site_url.empty())
     warnings.push_back(
         "mturk/layout.html and mturk/external_question.xml use the placeholder "
@@ -498,7 +540,7 @@ SiteSummary build_site(const SiteOptions& o) {
   const Plan plan = read_plan(o.plan_path, manifest);
   if (plan.slots.empty()) throw InputError(o.plan_path.string(), 0, "", "the plan has no slots");
   const std::vector<MediaFile> media =
-      collect_media(manifest, plan, set_dir, manifest_file, summary.warnings);
+      collect_media(manifest, plan, o.practice_video, set_dir, manifest_file, summary.warnings);
 
   fs::path out = o.out_dir;
   if (out.filename().empty()) out = out.parent_path();  // "site/" -> "site"

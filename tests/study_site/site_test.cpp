@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -287,6 +288,64 @@ TEST(StudySite, RejectsBadOptions) {
   fs::remove_all(f.web / "node_modules" / "@jspsych" / "plugin-survey-likert");
   EXPECT_NE(input_error([&] { build_site(o); }).find("run `npm ci`"), std::string::npos);
   EXPECT_FALSE(fs::exists(f.root / "site"));
+}
+
+TEST(StudySite, ConsentAndInstructionsAreSeparatePagesAndThePracticeVideoIsIncluded) {
+  const Fixture f = make_fixture();
+  write_file_atomic(f.root / "consent.html", "<p>Approved consent, protocol 42.</p>");
+  SiteOptions o = options_for(f, f.root / "site");
+  o.consent_html = f.root / "consent.html";
+  // The default instructions explain the two views even with the researcher's consent text.
+  Json texts = embedded_config(build_site(o).out_dir)["texts"];
+  EXPECT_EQ(texts["consent_html"], "<p>Approved consent, protocol 42.</p>");
+  EXPECT_NE(texts["instructions_html"].get<std::string>().find("reference</strong> view (left"),
+            std::string::npos);
+
+  write_file_atomic(f.root / "instructions.html", "<p>Rate the right half.</p>");
+  o.instructions_html = f.root / "instructions.html";
+  // A question video in no slot of the plan (here: a one-slot plan) is carried for the practice
+  // screen.
+  Plan one_slot = f.plan_data;
+  one_slot.slots.resize(1);
+  o.plan_path = f.root / "plan1.csv";
+  write_plan(o.plan_path, one_slot);
+  std::set<std::string> planned;
+  for (const auto& slot : one_slot.slots)
+    planned.insert(slot.videos.begin(), slot.videos.end());
+  const auto unused = std::find_if(
+      f.manifest.entries.begin(), f.manifest.entries.end(),
+      [&](const auto& e) { return e.role == VideoRole::question && !planned.count(e.id); });
+  ASSERT_NE(unused, f.manifest.entries.end()) << "the fixture plan uses every question video";
+  o.practice_video = unused->id;
+  const Json config = embedded_config(build_site(o).out_dir);
+  EXPECT_EQ(config["texts"]["instructions_html"], "<p>Rate the right half.</p>");
+  EXPECT_EQ(config["practice"]["video"], unused->id);
+  EXPECT_EQ(config["practice"]["file"], "media/" + unused->id + ".mp4");
+  EXPECT_TRUE(fs::is_regular_file(f.root / "site" / "media" / (unused->id + ".mp4")));
+
+  o.practice_video = "PT-99";
+  EXPECT_NE(
+      input_error([&] { build_site(o); }).find("--practice: expected the id of a question video"),
+      std::string::npos);
+  o.practice_video = reference_video_id("pass_through");
+  EXPECT_NE(input_error([&] { build_site(o); }).find("--practice"), std::string::npos);
+  o.practice_video.clear();
+  o.instructions_html = f.root / "missing.html";
+  EXPECT_NE(input_error([&] { build_site(o); }).find("--instructions: file not found"),
+            std::string::npos);
+}
+
+TEST(StudySite, ACompletionCodeInThePublicFilesIsWarnedAbout) {
+  const Fixture f = make_fixture();
+  SiteOptions o = options_for(f, f.root / "site");
+  o.mode_default = SiteMode::prolific;
+  o.prolific_code = "ABC123";
+  const SiteSummary s = build_site(o);
+  EXPECT_NE(read_file(f.root / "site" / "study.json").find("ABC123"), std::string::npos);
+  bool warned = false;
+  for (const auto& w : s.warnings)
+    warned |= w.find("public study.json") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(StudySite, RejectsPlansAndSetsThatDoNotMatch) {

@@ -51,6 +51,12 @@ struct SiteOptions {
   /// mturk/external_question.xml; empty: a placeholder to edit.
   std::string site_url;
   std::filesystem::path consent_html;  ///< HTML fragment for the consent page; empty: default
+  /// HTML fragment for the instructions page shown after consent (what the reference and the
+  /// question view are, how to rate); empty: pdmkit's explanation.
+  std::filesystem::path instructions_html;
+  /// A question video of the stimulus set shown once, before the study, as a practice screen
+  /// whose answer is not used; empty: no practice screen.
+  std::string practice_video;
   std::string title = "Walking behaviour study";
   bool copy_media = false;  ///< copy videos even when a hard link would do
 };
