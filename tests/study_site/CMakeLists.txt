@@ -9,7 +9,7 @@ pdm_add_test(study_site
   DEPS pdm::study nlohmann_json::nlohmann_json)
 
 find_program(PDM_NODE_EXECUTABLE node)
-foreach(suite IN ITEMS browser:site)
+foreach(suite IN ITEMS browser:site served:server)
   string(REPLACE ":" ";" parts "${suite}")
   list(GET parts 0 name)
   list(GET parts 1 file)

@@ -97,6 +97,7 @@
       fatal(placed.error);
       return;
     }
+    clear_message();
     ctx.slot = placed;
     ctx.first_position = placed.first_position || 1;
     window.pdmkit.slot = ctx.slot.slot;
@@ -500,6 +501,7 @@
     });
     form.addEventListener("submit", () => (v.submitted_at = performance.now()), { capture: true });
     fit_stage();
+    if (document.fonts) document.fonts.ready.then(fit_stage);
     window.addEventListener("resize", fit_stage);
     // Muted autoplay is allowed by browsers; it is not a play the participant started.
     v.autoplay_pending = true;
@@ -798,9 +800,21 @@
     target.innerHTML = '<div class="pdm-text pdm-end" id="pdm-end">' + html + "</div>";
   }
 
+  // A note shown before jsPsych has the screen (connecting, already completed).
   function show_message(html) {
-    const target = document.querySelector(".jspsych-content") || document.body;
-    target.innerHTML = '<div class="pdm-text" id="pdm-message">' + html + "</div>";
+    let box = document.getElementById("pdm-message");
+    if (!box) {
+      box = document.createElement("div");
+      box.id = "pdm-message";
+      box.className = "pdm-text";
+      document.body.appendChild(box);
+    }
+    box.innerHTML = html;
+  }
+
+  function clear_message() {
+    const box = document.getElementById("pdm-message");
+    if (box) box.remove();
   }
 
   function fatal(message) {
