@@ -145,6 +145,61 @@ describe("study site served by pdm study serve", () => {
       }
     });
 
+  test("answers survive a lost request and a lost response; a reload resumes at the next video",
+    { timeout: 180000 }, async () => {
+      const db = path.join(tmp, "faults.db");
+      const server = await start_study_server(fixture, site, db, ["--prolific-code", CODE]);
+      try {
+        const ctx = await new_context(browser);
+        const page = await ctx.newPage();
+        const errors = watch_errors(page, ["https://app.prolific.com/"]);
+        const redirects = [];
+        await capture_prolific(page, redirects);
+        // Position 1: the request never reaches the server. Position 2: the server stores it but
+        // its answer is lost. The page must retry both, and the retry of 2 is a duplicate.
+        const seen = [];
+        await page.route("**/api/answer", async (route) => {
+          const body = JSON.parse(route.request().postData());
+          seen.push(body.position);
+          const tries = seen.filter((p) => p === body.position).length;
+          if (body.position === 1 && tries === 1) return route.abort("failed");
+          if (body.position === 2 && tries === 1) {
+            const res = await route.fetch();
+            assert.deepEqual((await res.json()).duplicate, false);
+            return route.abort("failed");
+          }
+          const res = await route.fetch();
+          const answer = await res.json();
+          if (body.position === 2) assert.equal(answer.duplicate, true, "the retry of a stored answer is a duplicate");
+          return route.fulfill({ response: res, json: answer });
+        });
+        const query = { PROLIFIC_PID: hex24(0xf1), STUDY_ID: hex24(0xf2), SESSION_ID: hex24(0xf3) };
+        await page.goto(server.origin + "/?" + new URLSearchParams(query));
+        await page.waitForFunction(() => window.pdmkit && window.pdmkit.slot);
+        const slot = fixture.slots.find((x) => x.slot === 1);
+        assert.equal(await page.evaluate(() => window.pdmkit.slot), 1);
+        const answers = answers_for(slot.slot, 3);
+        const opts = { attention: { kind: "likert", answer: "Agree" }, gender: "male", age: "45" };
+        await run_study(page, page, slot, answers, { ...opts, stop_after: 2 });
+        await page.waitForFunction(() => window.pdmkit.saved === 2, null, { timeout: 30000 });
+        // A reload (or the browser crashing) after two answers: the page resumes at video 3 with
+        // the same slot; the attention check answered before the reload is not asked again.
+        await page.reload();
+        await run_study(page, page, slot, answers, { ...opts, first: 3 });
+        await page.waitForSelector("#prolific-ok");
+        assert.equal(redirects[0].url, "https://app.prolific.com/submissions/complete?cc=" + CODE);
+        assert.deepEqual(seen, [1, 1, 2, 2, 3], "each lost answer sent again, nothing else");
+        const rows = sql(db, "SELECT position, plays_ended FROM positions ORDER BY position");
+        assert.deepEqual(rows.map((r) => r[0]), [1, 2, 3], "every position stored once");
+        assert.deepEqual(sql(db, "SELECT count(*) FROM responses"), [[12]]);
+        assert.deepEqual(sql(db, "SELECT attention_passed, age FROM assignments"), [[1, "45"]]);
+        assert.deepEqual(errors.filter((e) => !e.includes("Failed to fetch")), []);
+        await ctx.close();
+      } finally {
+        await server.kill("SIGTERM");
+      }
+    });
+
   test("acceptance: 3 complete, 1 abandons, SIGKILL and restart, the 5th gets the abandoned slot",
     { timeout: 300000 }, async () => {
       const db = path.join(tmp, "acceptance.db");
