@@ -323,9 +323,10 @@
         timeline.push(text_trial(config.texts.after_practice_html, "Start the study", "practice-done"));
       }
     } else {
-      timeline.push(text_trial(
-        "<p>Welcome back. You are continuing at video " + Math.min(first, n) + " of " + n + ".</p>",
-        "Continue", "resume"));
+      const where = first <= n
+        ? "You are continuing at video " + first + " of " + n + "."
+        : "Every video is rated; a few questions remain.";
+      timeline.push(text_trial("<p>Welcome back. " + where + "</p>", "Continue", "resume"));
     }
     const attention_missing = first > attention_after && !stored_attention(ctx);
     if (attention_missing) timeline.push(attention_trial(ctx));
@@ -687,7 +688,8 @@
       attention: exp.attention,
       demographics: exp.demographics,
     }, (n) => show_end('<p id="pdm-status">Saving your answers… (attempt ' + (n + 1) + ")</p>"));
-    if (res.status !== 200 || !res.body.completed) {
+    // A retried completion whose first answer was lost is answered 409 with completed: true.
+    if (!res.body.completed || (res.status !== 200 && res.status !== 409)) {
       show_end('<p id="pdm-status">' + escape_html(server_error_text(res.status, res.body)) +
                "</p><p>Please contact the researcher.</p>");
       return;
