@@ -61,8 +61,8 @@ async function answer_matrix(where, values) {
 /// Drives one participant through the page. `where` is a Page or Frame, `page` its Page.
 /// opts: first (1-based position the page starts at, default 1), stop_after (leave after this
 /// position: an abandoned session), practice (a practice screen comes first), check_screen
-/// (name for the screen check at the first rating screen), replay_first, attention {kind,
-/// answer}, gender, age.
+/// (name for the screen check at the first rating screen), replay_first, seek_at (seek once
+/// at this position), attention {kind, answer}, gender, age.
 export async function run_study(page, where, slot, answers, opts) {
   const n = slot.videos.length;
   const first = opts.first || 1;
@@ -91,6 +91,10 @@ export async function run_study(page, where, slot, answers, opts) {
       if (v.ended) resolve();
       else v.addEventListener("ended", resolve, { once: true });
     }));
+    if (opts.seek_at === k)  // the participant drags the time bar back into the video
+      await where.evaluate(() => {
+        document.getElementById("pdm-question").currentTime = 0.5;
+      });
     if (k === first) {
       if (opts.check_screen) await check_rating_screen(page, where, opts.check_screen);
       if (opts.replay_first)

@@ -75,7 +75,7 @@ describe("static study site in headless Chromium", () => {
         const q = new URLSearchParams({ assignmentId: "ASSIGN0000001", hitId: "HIT0000000001",
           workerId: "A1WORKER00001", turkSubmitTo: MTURK_SANDBOX, slot: String(slot.slot) });
         await page.goto(server.origin + "/s1/index.html?" + q);
-        await run_study(page, page, slot, answers, { replay_first: true, check_screen: "static-mturk",
+        await run_study(page, page, slot, answers, { replay_first: true, seek_at: 2, check_screen: "static-mturk",
           attention: { kind: "likert", answer: "Agree" }, gender: "female", age: "29" });
         await page.waitForSelector("#mturk-ok");  // the browser really navigated to the POST's answer
         assert.equal(posts.length, 1);
@@ -88,6 +88,8 @@ describe("static study site in headless Chromium", () => {
         assert.equal(f.r1_plays, "1", "one replay of the first video; the muted autoplay is not a play");
         assert.equal(f.r1_plays_ended, "2", "the autoplay and the replay both reached the end");
         assert.equal(f.r2_plays, "0");
+        assert.deepEqual([f.r1_seeks, f.r2_seeks, f.r3_seeks], ["0", "1", "0"],
+          "the participant's seek counts; the replay's rewind does not");
         assert.equal(f.attention_passed, "1");
         assert.equal(f.attention_response, "Agree");
         assert.equal(f.gender, "female");
