@@ -46,7 +46,7 @@ std::int64_t parse_timeout(const std::string& text) {
 struct ServeArgs {
   std::string set, plan, db = "study.db", bind = "127.0.0.1", timeout = "60", admin_token_file,
                          site, prolific_code, lab_id_pattern, port_file;
-  int port = 8080, threads = 8, rate_limit = 600;
+  int port = 8080, threads = 64, rate_limit = 600;
   bool trust_proxy = false;
 };
 
@@ -137,7 +137,8 @@ void register_serve(CLI::App& study) {
   cmd->add_option("--rate-limit", a->rate_limit, "API requests per minute per client (0: off)")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000000));
-  cmd->add_option("--threads", a->threads, "request threads")
+  cmd->add_option("--threads", a->threads,
+                  "request threads (each open connection holds one while it is kept alive)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--trust-proxy", a->trust_proxy,

@@ -1,6 +1,7 @@
 // cpp-httplib around StudyService: sockets, a thread pool, byte ranges for static files, body
 // size limits, and a clean stop on SIGINT/SIGTERM. Why cpp-httplib: docs/study-server.md.
 #include <httplib.h>
+#include <malloc.h>
 #include <signal.h>
 
 #include <atomic>
@@ -80,6 +81,9 @@ void serve(const ServerOptions& o) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
+  // Request threads share two malloc arenas instead of one each: the requests are small, and
+  // per-thread arenas would hold memory for every one of the pool's threads.
+  mallopt(M_ARENA_MAX, 2);
   StudyService service(o.service);
   httplib::Server server;
   const int threads = std::max(1, o.threads);
@@ -89,12 +93,13 @@ void serve(const ServerOptions& o) {
   server.set_payload_max_length(o.service.max_body_bytes);
   server.set_read_timeout(10);
   server.set_write_timeout(30);
-  server.set_keep_alive_timeout(5);
+  server.set_keep_alive_timeout(3);
   server.set_keep_alive_max_count(1000);
   const bool trust_proxy = o.trust_proxy;
   auto handler = [&service, trust_proxy](const httplib::Request& req, httplib::Response& res) {
     const HttpResponse r = service.handle(to_request(req, trust_proxy));
-    res.status = r.status;
+    // A file answer keeps httplib's unset status, so that it answers 206 to a Range request.
+    if (r.file.empty() || r.status != 200) res.status = r.status;
     for (const auto& [name, value] : r.headers)
       res.set_header(name, value);
     if (!r.file.empty())
@@ -109,6 +114,24 @@ void serve(const ServerOptions& o) {
   server.Patch(".*", handler);
   server.Delete(".*", handler);
   server.Options(".*", handler);
+  // A body announced larger than the limit is refused before httplib would read (and discard)
+  // it up to the read timeout.
+  const std::size_t max_body = o.service.max_body_bytes;
+  server.set_pre_routing_handler([max_body](const httplib::Request& req, httplib::Response& res) {
+    if (!req.has_header("Content-Length")) return httplib::Server::HandlerResponse::Unhandled;
+    const std::string length = req.get_header_value("Content-Length");
+    const bool digits = !length.empty() && length.size() <= 19 &&
+                        length.find_first_not_of("0123456789") == std::string::npos;
+    if (digits && std::stoull(length) <= max_body)
+      return httplib::Server::HandlerResponse::Unhandled;
+    res.status = digits ? 413 : 400;
+    res.set_header("Connection", "close");
+    res.set_content(digits ? R"({"error": "request body too large"})"
+                           : R"({"error": "Content-Length: expected a number"})",
+                    "application/json");
+    add_missing_security_headers(res);
+    return httplib::Server::HandlerResponse::Handled;
+  });
   server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (res.body.empty())
       res.set_content("{\"error\": \"HTTP " + std::to_string(res.status) + "\"}",

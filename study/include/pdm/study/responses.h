@@ -31,7 +31,7 @@ struct RatingAnswer {
   std::array<std::optional<int>, 4> values;  ///< kRatingItems order; nullopt = not answered
   std::optional<int> plays;  ///< plays the participant started (site exports before viewing:
                              ///< every start, the autoplay included)
-  ViewingData viewing;
+  ViewingData viewing{};
   bool complete() const {
     if (video.empty()) return false;
     for (const auto& v : values)

@@ -66,8 +66,8 @@ class StudyService {
 struct ServerOptions {
   ServiceOptions service;
   std::string bind = "127.0.0.1";
-  int port = 8080;  ///< 0: any free port
-  int threads = 8;
+  int port = 8080;           ///< 0: any free port
+  int threads = 64;          ///< one per open connection while it is kept alive
   bool trust_proxy = false;  ///< rate-limit by X-Forwarded-For's last hop (behind nginx/Caddy)
   /// Called once listening, with the bound port (tests and --port-file).
   std::function<void(int port)> on_listening;
