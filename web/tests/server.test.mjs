@@ -145,6 +145,57 @@ describe("study site served by pdm study serve", () => {
       }
     });
 
+  test("MTurk project layout: the served page in MTurk's frame stores the answers, the layout submits them",
+    { timeout: 120000 }, async () => {
+      const db = path.join(tmp, "layout.db");
+      const server = await start_study_server(fixture, site, db);
+      // The test's stand-in for MTurk is a public https origin framing a loopback server, which
+      // Chromium's local network access checks refuse; a deployed server is public itself.
+      const framed = await launch_browser(["--disable-features=LocalNetworkAccessChecks"]);
+      try {
+        const ctx = await new_context(framed);
+        const page = await ctx.newPage();
+        const errors = watch_errors(page, [MTURK_SANDBOX]);
+        // MTurk serves the project layout from its own origin, which the server's
+        // frame-ancestors allows; the layout's site address is the server.
+        const layout = fs.readFileSync(path.join(site, "mturk", "layout.html"), "utf8")
+          .replaceAll("https://study.example.org/pdmkit-study/index.html", server.origin + "/index.html")
+          .replaceAll("${slot}", "1").replaceAll("${scenario}", "pass_through").replaceAll("${videos}", "PT-03;PT-01;PT-04");
+        const posts = [];
+        await page.route(MTURK_SANDBOX + "/**", (route) => {
+          const req = route.request();
+          if (req.method() === "POST") {
+            posts.push([...new URLSearchParams(req.postData() || "")]);
+            return route.fulfill({ status: 200, contentType: "text/html", body: "<p id='mturk-ok'>submitted</p>" });
+          }
+          return route.fulfill({ status: 200, contentType: "text/html", body: layout });
+        });
+        const q = new URLSearchParams({ assignmentId: "ASSIGN0000041", hitId: "HIT0000000041",
+          workerId: "A1WORKER00041", turkSubmitTo: MTURK_SANDBOX });
+        await page.goto(MTURK_SANDBOX + "/projects/hit?" + q);
+        const frame = await (await page.waitForSelector("#pdmkit-frame")).contentFrame();
+        await frame.waitForFunction(() => window.pdmkit && window.pdmkit.slot, null, { timeout: 20000 });
+        assert.equal(await frame.evaluate(() => window.pdmkit.server), true);
+        const slot = fixture.slots.find((x) => x.slot === 1);
+        const answers = answers_for(slot.slot, 3);
+        await run_study(page, frame, slot, answers, { attention: { kind: "likert", answer: "Agree" }, gender: "male", age: "38" });
+        await page.waitForSelector("#mturk-ok", { timeout: 30000 });
+        assert.equal(posts.length, 1);
+        const f = Object.fromEntries(posts[0]);
+        assert.equal(f.assignmentId, "ASSIGN0000041");
+        assert.equal(f.r1_video, slot.videos[0]);
+        assert.equal(Number(f.r3_confident), answers[2][3]);
+        assert.deepEqual(sql(db, "SELECT a.session_id, count(*) FROM positions p JOIN assignments a USING (assignment_id) GROUP BY 1"),
+          [["ASSIGN0000041", 3]], "the answers are in the database before MTurk gets them");
+        assert.deepEqual(sql(db, "SELECT completed_utc IS NOT NULL FROM sessions"), [[1]]);
+        assert.deepEqual(errors, []);
+        await ctx.close();
+      } finally {
+        await framed.close();
+        await server.kill("SIGTERM");
+      }
+    });
+
   test("answers survive a lost request and a lost response; a reload resumes at the next video",
     { timeout: 180000 }, async () => {
       const db = path.join(tmp, "faults.db");

@@ -182,10 +182,10 @@ export async function start_server(mounts, pages = {}) {
 
 /// Debian's Chromium. Playwright starts it with a fresh temporary --user-data-dir of its own;
 /// each test then opens its own context (separate cookies, storage and cache).
-export async function launch_browser() {
-  // Imported here so that a checkout without node_modules skips with a message instead.
+export async function launch_browser(extra_args = []) {
+  // Imported here so that a checkout without node_modules fails with tool_missing's message.
   const { chromium } = await import("playwright-core");
-  return chromium.launch({ executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS });
+  return chromium.launch({ executablePath: CHROMIUM, headless: true, args: [...CHROMIUM_ARGS, ...extra_args] });
 }
 
 export const SMALL = { width: 1280, height: 800 };
