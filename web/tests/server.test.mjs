@@ -272,6 +272,13 @@ describe("study site served by pdm study serve", () => {
         if (wait > 0) await new Promise((r) => setTimeout(r, wait));
         const fifth = await take_part(server.origin, who(5), { end: "#prolific-ok" });
         assert.equal(fifth.slot, 4, "the abandoned slot went to the fifth participant");
+        // The fourth comes back: told the session timed out, nothing more is asked or stored.
+        const ctx = await new_context(browser);
+        const page = await ctx.newPage();
+        await page.goto(server.origin + "/?" + new URLSearchParams(who(4)));
+        assert.match(await (await page.waitForSelector("#pdm-fatal")).textContent(), /timed out/);
+        assert.equal(await page.$("video"), null);
+        await ctx.close();
       } finally {
         await server.kill("SIGTERM");
       }
