@@ -159,8 +159,10 @@ ExclusionRules read_exclusion_rules(const std::filesystem::path& path) {
                      std::string(e.description()));
   }
   ExclusionRules r;
-  for (const auto& [key, node] : root) {
-    const std::string k(key.str());
+  for (const auto& entry : root) {
+    // Named references, not a structured binding: the lambdas below capture them.
+    const std::string k(entry.first.str());
+    const toml::node& node = entry.second;
     const long line = static_cast<long>(node.source().begin.line);
     auto number = [&](double lo, double hi) {
       const auto v = node.value<double>();

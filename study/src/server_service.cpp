@@ -25,7 +25,8 @@ using detail::ApiError;
 using Json = nlohmann::json;
 
 constexpr const char* kCsp =
-    "default-src 'self'; media-src 'self' blob:; img-src 'self' data:; style-src 'self' "
+    "default-src 'self'; media-src 'self' blob:; img-src 'self' data:; font-src 'self' data:; "
+    "style-src 'self' "
     "'unsafe-inline'; script-src 'self'; connect-src 'self'; object-src 'none'; base-uri 'none'; "
     "frame-ancestors 'self' https://worker.mturk.com https://workersandbox.mturk.com "
     "https://www.mturk.com; form-action 'self' https://www.mturk.com "

@@ -261,5 +261,65 @@ TEST(StudyServerProcess, HostileRequestsOverSockets) {
   EXPECT_EQ(server.stop(), 0);
 }
 
+// The CLI around the database: a site export whose participant id is a spreadsheet formula
+// goes through `pdm study import` and `pdm study labels --ratings` as text; `pdm study
+// participants` lists it with its flags; `pdm study exclude` adds a reason without deleting.
+TEST(StudyServerProcess, CliImportLabelsParticipantsExclude) {
+  test::ServerStudy st(8, 6);
+  const std::string formula = "=HYPERLINK(\"http://x\",\"y\")";
+  Json ratings = Json::array();
+  for (int pos = 1; pos <= 6; ++pos)
+    ratings.push_back({{"position", pos},
+                       {"video", st.video(4, pos)},
+                       {"submissive", 1 + pos % 5},
+                       {"withdrawn", 2},
+                       {"dominant", 4},
+                       {"confident", 5},
+                       {"viewing",
+                        {{"plays_started", 0},
+                         {"plays_ended", 1},
+                         {"time_on_screen_ms", 900},
+                         {"response_time_ms", 400},
+                         {"seeks", 1},
+                         {"duration_ms", 13700}}}});
+  const Json exported{{"format", "pdmkit-site-export"},
+                      {"format_version", 1},
+                      {"mode", "local"},
+                      {"participant", formula},
+                      {"slot", 4},
+                      {"ratings", ratings},
+                      {"attention", {{"passed", true}, {"response", "Agree"}}}};
+  write_file_atomic(st.dir / "export.json", exported.dump());
+  const std::string pdm = (pdm::testing::binary_dir() / "bin" / "pdm").string();
+  const std::string db = " --db " + st.db.string();
+  auto run = [&](const std::string& args) {
+    const auto r = pdm::testing::run_shell(pdm + " " + args);
+    EXPECT_EQ(r.rc, 0) << args << "\n" << r.out;
+    return r.out;
+  };
+  run("study import " + (st.dir / "export.json").string() + db);
+  run("study labels" + db + " --include-excluded -o " + (st.dir / "labels.csv").string() +
+      " --ratings " + (st.dir / "ratings.csv").string());
+  const std::string csv = read_file(st.dir / "ratings.csv");
+  EXPECT_NE(csv.find("\n\"'=HYPERLINK(\"\"http://x\"\",\"\"y\"\")\",NE-"), std::string::npos)
+      << csv.substr(0, 200);
+  EXPECT_EQ(csv.find("\n=HYPERLINK"), std::string::npos);
+  EXPECT_EQ(csv.find("\n\"=HYPERLINK"), std::string::npos);
+  const std::string listed =
+      run("study participants" + db + " --csv " + (st.dir / "participants.csv").string());
+  EXPECT_NE(listed.find("too_fast: 6 of 6 videos answered before they could have been watched"),
+            std::string::npos)
+      << listed;
+  EXPECT_NE(read_file(st.dir / "participants.csv").find("\"'=HYPERLINK("), std::string::npos);
+  run("study exclude '" + formula + "'" + db + " --reason 'withdrew consent'");
+  EXPECT_NE(run("study participants" + db).find("excluded: withdrew consent"), std::string::npos);
+  EXPECT_NE(run("study status" + db).find("1 flagged"), std::string::npos);
+  const auto missing = pdm::testing::run_shell(pdm + " study exclude NOBODY" + db + " --reason x");
+  EXPECT_EQ(missing.rc, 1);
+  EXPECT_NE(missing.out.find("no assignment of participant \"NOBODY\""), std::string::npos)
+      << missing.out;
+  EXPECT_EQ(count(st.db, "SELECT count(*) FROM responses"), 24);
+}
+
 }  // namespace
 }  // namespace pdm::study

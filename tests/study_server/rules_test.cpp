@@ -7,6 +7,7 @@
 #include "pdm/common/csv.h"
 #include "pdm/common/error.h"
 #include "pdm/study/labels.h"
+#include "pdm/study/mturk.h"
 #include "pdm/study/progress.h"
 #include "server_fixtures.h"
 
@@ -261,6 +262,101 @@ TEST(StudyRules, ImportsInAnyOrderRecheckWhatIsStored) {
   for (const auto& v : l.videos)
     raters += v.n_raters;
   EXPECT_EQ(raters, 6);
+}
+
+// The page's viewing fields in MTurk's flat answers (Answer.r<k>_plays_ended, ...) reach the
+// same positions columns; batches without them leave NULLs.
+TEST(StudyRules, MturkBatchViewingFields) {
+  SlotResponse r;
+  r.assignment_id = "3ASSIGNMENT0001";
+  r.participant = "A1B2C3D4E5F6G7";
+  r.hit_id = "3HIT0001";
+  r.slot = 1;
+  RatingAnswer a;
+  a.position = 1;
+  a.video = "PT-01";
+  a.values = {1, 2, 3, 4};
+  a.plays = 1;
+  r.ratings.push_back(a);
+  r.attention_passed = true;
+  const std::string plain = format_mturk_batch_results(std::vector<SlotResponse>{r});
+  EXPECT_FALSE(parse_mturk_batch_results(plain, "plain.csv")
+                   .rows[0]
+                   .response.ratings[0]
+                   .viewing.plays_ended.has_value());
+  // Append the five viewing columns to the header and the row.
+  const size_t eol = plain.find("\r\n");
+  ASSERT_NE(eol, std::string::npos);
+  std::string header = plain.substr(0, eol), row = plain.substr(eol + 2);
+  while (!row.empty() && (row.back() == '\n' || row.back() == '\r'))
+    row.pop_back();
+  // Before the trailing Approve/Reject columns, which a downloaded row leaves out.
+  std::string extra;
+  for (const char* f :
+       {"plays_ended", "time_on_screen_ms", "response_time_ms", "seeks", "duration_ms"})
+    extra += std::string(",\"Answer.r1_") + f + "\"";
+  const size_t approve = header.find(",\"Approve\"");
+  ASSERT_NE(approve, std::string::npos);
+  header.insert(approve, extra);
+  row += ",\"0\",\"1500\",\"600\",\"2\",\"13700\"";
+  const auto batch = parse_mturk_batch_results(header + "\r\n" + row + "\r\n", "viewing.csv");
+  const ViewingData& v = batch.rows.at(0).response.ratings.at(0).viewing;
+  EXPECT_EQ(v.plays_ended, 0);
+  EXPECT_EQ(v.time_on_screen_ms, 1500);
+  EXPECT_EQ(v.response_time_ms, 600);
+  EXPECT_EQ(v.seeks, 2);
+  EXPECT_EQ(v.duration_ms, 13700);
+  row.replace(row.rfind("\"13700\""), 7, "\"-5\"");
+  EXPECT_THROW(parse_mturk_batch_results(header + "\r\n" + row + "\r\n", "bad.csv"), InputError);
+}
+
+// A schema 1 database (before viewing data and server sessions) is upgraded in place on first
+// use: the new columns appear, the rows stay.
+TEST(StudyRules, SchemaOneDatabaseIsUpgradedInPlace) {
+  const fs::path dir = pdm::testing::temp_dir();
+  const fs::path db = dir / "v1.db";
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.string().c_str(), &h), SQLITE_OK);
+  const char* v1 = R"sql(
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+INSERT INTO meta VALUES ('schema_version', '1');
+CREATE TABLE import_files (
+  id INTEGER PRIMARY KEY, path TEXT NOT NULL, sha256 TEXT NOT NULL UNIQUE, kind TEXT NOT NULL,
+  encoding TEXT NOT NULL, records INTEGER NOT NULL, assignments_added INTEGER NOT NULL,
+  assignments_already_present INTEGER NOT NULL);
+CREATE TABLE assignments (
+  assignment_id TEXT PRIMARY KEY, file_id INTEGER NOT NULL REFERENCES import_files(id),
+  row INTEGER NOT NULL, line INTEGER NOT NULL, source TEXT NOT NULL, participant TEXT NOT NULL,
+  hit_id TEXT, status TEXT NOT NULL, slot INTEGER, scenario TEXT, expected_videos INTEGER,
+  accept_time_utc INTEGER, submit_time_utc INTEGER, work_time_s INTEGER,
+  attention_passed INTEGER, attention_response TEXT, age TEXT, gender TEXT,
+  requester_feedback TEXT);
+CREATE TABLE positions (
+  assignment_id TEXT NOT NULL REFERENCES assignments(assignment_id), position INTEGER NOT NULL,
+  video TEXT, plays INTEGER, PRIMARY KEY (assignment_id, position));
+INSERT INTO import_files VALUES (1, 'b.csv', 'ab', 'mturk-batch-results', 'utf-8', 1, 1, 0);
+INSERT INTO assignments VALUES ('A1', 1, 1, 2, 'mturk', 'W1', 'H1', 'Submitted', 1, 'pass_through',
+  1, NULL, NULL, NULL, 1, 'x', '30', 'female', '');
+INSERT INTO positions VALUES ('A1', 1, 'PT-01', 2);
+)sql";
+  ASSERT_EQ(sqlite3_exec(h, v1, nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(h);
+  ImportOptions io;
+  io.db = db;
+  import_files({}, io);
+  EXPECT_EQ(test::query(db, "SELECT value FROM meta WHERE key = 'schema_version'"),
+            std::vector<std::string>{"2"});
+  EXPECT_EQ(
+      test::query(db,
+                  "SELECT assignment_id, video, plays, plays_ended, time_on_screen_ms, seeks, "
+                  "duration_ms FROM positions"),
+      std::vector<std::string>{"A1|PT-01|2|NULL|NULL|NULL|NULL"});
+  EXPECT_EQ(test::query(db, "SELECT participant, study_id, session_id FROM assignments"),
+            std::vector<std::string>{"W1|NULL|NULL"});
+  EXPECT_EQ(count(db, "SELECT count(*) FROM sessions"), 0);
+  import_files({}, io);  // a second open changes nothing
+  EXPECT_EQ(test::query(db, "SELECT value FROM meta WHERE key = 'schema_version'"),
+            std::vector<std::string>{"2"});
 }
 
 }  // namespace
