@@ -27,3 +27,10 @@ target_compile_options(study_import_fuzz PRIVATE -fsanitize=fuzzer,address,undef
 target_link_options(study_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(study_import_fuzz PRIVATE pdm_build_flags pdm::study)
 set_target_properties(study_import_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+
+# Study server request handling (StudyService::handle without sockets).
+add_executable(study_server_fuzz study_server_fuzz.cpp)
+target_compile_options(study_server_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(study_server_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(study_server_fuzz PRIVATE pdm_build_flags pdm::study)
+set_target_properties(study_server_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
