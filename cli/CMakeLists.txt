@@ -17,6 +17,7 @@ add_executable(pdm
   stimuli_build.cpp
   study.cpp
   study_power.cpp
+  study_serve.cpp
   study_site.cpp
   vehicle.cpp
 )
