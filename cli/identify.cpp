@@ -56,7 +56,7 @@ void register_identify(CLI::App& app) {
                   "interaction-parameter particles per pedestrian")
       ->capture_default_str();
   cmd->add_flag("--orca-kinematics", o->run.estimator.orca_kinematics,
-                "EAKF members also move with ORCA among neighbours (first version; worse speed)");
+                "EAKF members also move with ORCA among neighbours (worse speed estimates)");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");
   cmd->callback([o] {
     o->run.import.format = identify::parse_track_format(o->format);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A one-node Slurm cluster on loopback, for tests (../shared/notes/slurm-local.md).
+# A one-node Slurm cluster on loopback, for tests (docs/cluster.md, "The test on a real cluster").
 #
 #   tools/slurm-local.sh start DIR   writes DIR/slurm.conf (state, spool, logs and pids in DIR,
 #                                    unused ports), starts munged (unless one runs), slurmctld

@@ -1,4 +1,4 @@
-// The OSMesa renderer. Facts from notes/rendering.md drive the design: llvmpipe's geometry stage
+// The OSMesa renderer. Facts in docs/renderer.md ("Drawing") drive the design: llvmpipe's geometry stage
 // runs on the calling thread, so characters are skinned on the CPU into one dynamic vertex
 // buffer and drawn with back-face culling in a single call; MSAA uses multisample
 // renderbuffers resolved by a blit.
@@ -28,7 +28,7 @@ constexpr int kFloatsPerVertex = 9;  // position, normal, colour
 
 // llvmpipe allocates and frees large vertex buffers on every draw. With glibc's default
 // settings the heap top is returned to the kernel after each frame and faulted back in on the
-// next, which made some crowd sizes 6-12x slower (notes/rendering.md §1.2). Keep the heap.
+// next, which made some crowd sizes 6-12x slower (docs/renderer.md, "Drawing"). Keep the heap.
 void keep_heap_for_llvmpipe() {
   static std::once_flag once;
   std::call_once(once, [] {

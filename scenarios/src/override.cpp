@@ -10,7 +10,7 @@ namespace pdm::scenarios {
 namespace {
 
 struct FloatKey {
-  std::string_view study_key;  ///< DESIGN.md §2 name (or a short name for scenario settings)
+  std::string_view study_key;  ///< docs/study-design.md key (or a short name for scenario settings)
   std::string_view file_key;   ///< the key used in scenario files
   std::optional<float> SettingsPatch::*field;
   double min;  ///< exclusive when min_open
