@@ -1,12 +1,13 @@
 # common: the small pieces every library needs — errors that name their source, atomic file
 # writes, SHA-256, CSV reading, number formatting, progress output, provenance, seeded random
-# draws and the Student-t quantile shared by study and regression.
+# draws, and statistics (Student's t from Boost.Math, medians, quantiles).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(fmt REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math (libboost-math-dev)
 
 configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 pdm_add_library(common
   SOURCES src/error.cpp src/files.cpp src/sha256.cpp src/csv.cpp src/text.cpp src/progress.cpp src/stats.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   PUBLIC_DEPS fmt::fmt
-  PRIVATE_DEPS OpenSSL::Crypto)
+  PRIVATE_DEPS OpenSSL::Crypto Boost::headers)

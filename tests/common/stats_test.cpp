@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 namespace {
 
@@ -51,6 +54,67 @@ TEST(Stats, IncompleteBetaMatchesClosedForms) {
   }
   EXPECT_EQ(pdm::regularized_incomplete_beta(2, 3, 0, 1), 0.0);
   EXPECT_EQ(pdm::regularized_incomplete_beta(2, 3, 1, 0), 1.0);
+}
+
+TEST(Stats, IncompleteBetaUsesYNearOne) {
+  // I_x(1, b) = 1 - (1 - x)^b = 1 - y^b. With y = 1e-12 the double nearest 1 - y is off by
+  // 9e-17 (8.9e-5 of y), which would move y^0.5 by 4e-11: the result must come from y.
+  const double y = 1e-12;
+  EXPECT_NEAR(pdm::regularized_incomplete_beta(1, 0.5, 1 - y, y), 1 - std::sqrt(y), 1e-15);
+  // I_x(a, b) + I_y(b, a) = 1.
+  for (double x : {0.1, 0.5, 0.77, 0.999})
+    EXPECT_NEAR(pdm::regularized_incomplete_beta(2.5, 4, x, 1 - x) +
+                    pdm::regularized_incomplete_beta(4, 2.5, 1 - x, x),
+                1.0, 1e-15)
+        << x;
+  EXPECT_TRUE(std::isnan(pdm::regularized_incomplete_beta(-1, 2, 0.5, 0.5)));
+}
+
+TEST(Stats, MedianOfOddAndEvenCounts) {
+  EXPECT_EQ(pdm::median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(pdm::median({4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_EQ(pdm::median({7.0}), 7.0);
+  EXPECT_EQ(pdm::median({-1.0, 5.0, 5.0, 5.0}), 5.0);
+  EXPECT_TRUE(std::isnan(pdm::median({})));
+}
+
+TEST(Stats, QuantileOfAnArithmeticSequenceIsLinear) {
+  // Values 1..n in shuffled order: the type-7 quantile is 1 + p (n - 1) for every p.
+  std::vector<double> v;
+  for (int k = 1; k <= 11; ++k)
+    v.push_back(k);
+  std::shuffle(v.begin(), v.end(), std::mt19937(7));
+  for (double p : {0.0, 0.05, 0.25, 0.5, 0.625, 0.9, 1.0})
+    EXPECT_NEAR(pdm::quantile(v, p), 1 + p * 10, 1e-12) << p;
+  EXPECT_EQ(pdm::quantile(v, 0.25), 3.5);
+}
+
+TEST(Stats, QuantileMatchesSortAndInterpolate) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  for (int n : {1, 2, 3, 10, 101}) {
+    std::vector<double> v(n);
+    for (auto& x : v)
+      x = normal(rng);
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    for (double p : {0.0, 0.1, 0.33, 0.5, 0.8, 1.0}) {
+      const double h = p * (n - 1);
+      const auto lo = static_cast<std::size_t>(h);
+      const double expected = lo + 1 < sorted.size()
+                                  ? sorted[lo] + (h - lo) * (sorted[lo + 1] - sorted[lo])
+                                  : sorted[lo];
+      EXPECT_NEAR(pdm::quantile(v, p), expected, 1e-15) << n << " " << p;
+    }
+    EXPECT_NEAR(pdm::quantile(v, 0.5), pdm::median(v), 1e-15) << n;
+  }
+}
+
+TEST(Stats, QuantileIsNanOutsideItsDomain) {
+  EXPECT_TRUE(std::isnan(pdm::quantile({}, 0.5)));
+  EXPECT_TRUE(std::isnan(pdm::quantile({1.0, 2.0}, -0.1)));
+  EXPECT_TRUE(std::isnan(pdm::quantile({1.0, 2.0}, 1.5)));
+  EXPECT_TRUE(std::isnan(pdm::quantile({1.0, 2.0}, std::nan(""))));
 }
 
 }  // namespace
