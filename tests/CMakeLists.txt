@@ -6,7 +6,8 @@ add_library(pdm_testing STATIC support/test_main.cpp support/testing.cpp)
 add_library(pdm::testing ALIAS pdm_testing)
 target_include_directories(pdm_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(pdm_testing PUBLIC GTest::gtest pdm::common PRIVATE pdm_build_flags)
-# ../shared sits beside the checkout in CI; tests that need it skip with a message when absent.
+# ../shared sits beside the checkout in CI; tests that need it skip with a message when absent,
+# or fail when PDM_REQUIRE_SHARED=1 (.ci/run sets it).
 target_compile_definitions(pdm_testing PUBLIC
   PDM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PDM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

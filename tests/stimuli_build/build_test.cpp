@@ -177,7 +177,8 @@ TEST(StimuliBuild, ShardedBuildAndMergeEqualTheSingleBuild) {
 }
 
 TEST(StimuliBuild, Mp4StreamIsH264Yuv420p30FpsWithTheRunsFrames) {
-  if (run_command("command -v ffprobe").empty()) GTEST_SKIP() << "ffprobe is not installed";
+  ASSERT_FALSE(run_command("command -v ffprobe").empty())
+      << "ffprobe is not installed (Debian package ffmpeg, tools/debian-packages.txt)";
   const fs::path set = designed_set(testing::temp_dir() / "set");
   const auto o = tiny_options(set, 1);
   results::build_stimuli(o);

@@ -6,6 +6,8 @@
 #include <array>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
+#include <string_view>
 
 namespace pdm::testing {
 namespace fs = std::filesystem;
@@ -32,6 +34,11 @@ std::optional<fs::path> shared_dir() {
   const fs::path dir = PDM_SHARED_DIR;
   if (fs::is_directory(dir / "notes")) return fs::weakly_canonical(dir);
   return std::nullopt;
+}
+
+bool env_flag(const char* name) {
+  const char* value = std::getenv(name);
+  return value != nullptr && *value != '\0' && std::string_view(value) != "0";
 }
 
 ShellResult run_shell(const std::string& command) {

@@ -23,11 +23,19 @@ struct ShellResult {
 /// Runs `command` with /bin/sh, stderr redirected into the captured output.
 ShellResult run_shell(const std::string& command);
 
+/// True when the environment sets `name` to a value other than "" or "0" (CI's require-knobs:
+/// PDM_REQUIRE_SHARED, PDM_REQUIRE_BROWSER, PDM_REQUIRE_SLURM).
+bool env_flag(const char* name);
+
 }  // namespace pdm::testing
 
-/// Skips the current test with a clear message when ../shared is absent.
-#define PDM_REQUIRE_SHARED()                                                        \
-  do {                                                                              \
-    if (!::pdm::testing::shared_dir())                                              \
-      GTEST_SKIP() << "../shared is not beside this checkout; test needs its data"; \
+/// Stops the current test when ../shared is absent: a failure when PDM_REQUIRE_SHARED is set
+/// (as in CI), otherwise a skip with a clear message.
+#define PDM_REQUIRE_SHARED()                                                              \
+  do {                                                                                    \
+    if (!::pdm::testing::shared_dir()) {                                                  \
+      if (::pdm::testing::env_flag("PDM_REQUIRE_SHARED"))                                 \
+        FAIL() << "../shared is not beside this checkout, and PDM_REQUIRE_SHARED is set"; \
+      GTEST_SKIP() << "../shared is not beside this checkout; test needs its data";       \
+    }                                                                                     \
   } while (0)
