@@ -41,9 +41,10 @@ void register_all(CLI::App& app) {
 }  // namespace pdm::cli
 
 int main(int argc, char** argv) {
-  CLI::App app{"pdmkit: pedestrian dominance modelling — crowd simulation, stimulus videos, "
-               "perception studies, the Pedestrian Dominance Model, and its runtime",
-               "pdm"};
+  CLI::App app{
+      "pdmkit: pedestrian dominance modelling — crowd simulation, stimulus videos, "
+      "perception studies, the Pedestrian Dominance Model, and its runtime",
+      "pdm"};
   app.set_version_flag("--version", std::string("pdm ") + std::string(pdm::version()));
   app.require_subcommand(1);
   app.fallthrough(false);

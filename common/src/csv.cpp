@@ -20,7 +20,8 @@ std::vector<CsvRecord> parse_csv_records(std::string_view text, std::string_view
   while (i < n) {
     // Record start: skip comment lines and blank lines.
     if (options.comment && text[i] == *options.comment) {
-      while (i < n && text[i] != '\n') ++i;
+      while (i < n && text[i] != '\n')
+        ++i;
       if (i < n) ++i;
       ++line;
       continue;
@@ -64,8 +65,10 @@ std::vector<CsvRecord> parse_csv_records(std::string_view text, std::string_view
                            "unexpected character after closing quote");
       } else {
         while (i < n && text[i] != options.delimiter && text[i] != '\n' && text[i] != '\r') {
-          if (text[i] == '"') field.push_back('"');  // a stray quote inside an unquoted field
-          else field.push_back(text[i]);
+          if (text[i] == '"')
+            field.push_back('"');  // a stray quote inside an unquoted field
+          else
+            field.push_back(text[i]);
           ++i;
         }
       }
@@ -102,8 +105,10 @@ std::string csv_escape(std::string_view field, char delimiter) {
     return std::string(field);
   std::string out = "\"";
   for (char c : field) {
-    if (c == '"') out += "\"\"";
-    else out.push_back(c);
+    if (c == '"')
+      out += "\"\"";
+    else
+      out.push_back(c);
   }
   out += '"';
   return out;

@@ -1,5 +1,5 @@
-// The OSMesa renderer. Facts in docs/renderer.md ("Drawing") drive the design: llvmpipe's geometry stage
-// runs on the calling thread, so characters are skinned on the CPU into one dynamic vertex
+// The OSMesa renderer. Facts in docs/renderer.md ("Drawing") drive the design: llvmpipe's geometry
+// stage runs on the calling thread, so characters are skinned on the CPU into one dynamic vertex
 // buffer and drawn with back-face culling in a single call; MSAA uses multisample
 // renderbuffers resolved by a blit.
 #define GL_GLEXT_PROTOTYPES 1

@@ -9,7 +9,8 @@ namespace {
 
 TEST(Csv, QuotedFieldsCrlfBomAndEmbeddedNewlines) {
   const std::string text =
-      "\xEF\xBB\xBF\"a\",\"b\",\"c\"\r\n\"1\",\"x, y\",\"say \"\"hi\"\"\"\r\n\"2\",\"two\nlines\",\"\"\r\n";
+      "\xEF\xBB\xBF\"a\",\"b\",\"c\"\r\n\"1\",\"x, y\",\"say "
+      "\"\"hi\"\"\"\r\n\"2\",\"two\nlines\",\"\"\r\n";
   const auto table = parse_csv_table(text, "t.csv");
   ASSERT_EQ(table.header.size(), 3u);
   EXPECT_EQ(table.header[0], "a");

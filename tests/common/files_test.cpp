@@ -16,7 +16,8 @@ TEST(Files, AtomicWriteReplacesWholeFile) {
   write_file_atomic(dir / "sub" / "a.txt", "second");
   EXPECT_EQ(read_file(dir / "sub" / "a.txt"), "second");
   int entries = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "sub")) ++entries;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir / "sub"))
+    ++entries;
   EXPECT_EQ(entries, 1) << "no temporary file may be left behind";
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The five motion parameters of the perception study (paper, Table "Values of Motion
-// Parameters"; DESIGN.md §2) as one table. x_k = (P_k - default_k) / half_range_k.
+// Parameters"; docs/study-design.md) as one table. x_k = (P_k - default_k) / half_range_k.
 #include <array>
 #include <cstddef>
 #include <string_view>
@@ -8,14 +8,14 @@
 namespace pdm {
 
 struct MotionParameterInfo {
-  std::string_view key;      ///< key used in files and on the command line
-  std::string_view label;    ///< the paper's name
-  std::string_view rvo_name; ///< RVO2's name
+  std::string_view key;       ///< key used in files and on the command line
+  std::string_view label;     ///< the paper's name
+  std::string_view rvo_name;  ///< RVO2's name
   std::string_view unit;
   double min;
   double max;
   double default_value;
-  bool integer;              ///< Max Neighbors: random draws are rounded
+  bool integer;  ///< Max Neighbors: random draws are rounded
   constexpr double half_range() const { return (max - min) / 2.0; }
 };
 
@@ -35,7 +35,8 @@ using MotionParameters = std::array<double, kMotionParameterCount>;
 
 constexpr MotionParameters default_motion_parameters() {
   MotionParameters p{};
-  for (std::size_t k = 0; k < kMotionParameterCount; ++k) p[k] = kMotionParameters[k].default_value;
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k)
+    p[k] = kMotionParameters[k].default_value;
   return p;
 }
 
