@@ -10,6 +10,11 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(pdm_build_flags INTERFACE)
 target_compile_options(pdm_build_flags INTERFACE
   -Wall -Wextra -Wpedantic -ffp-contract=off -fno-fast-math)
+# CI builds with -DPDM_WERROR=ON (tools/test.sh under .ci/run): any warning fails the build.
+option(PDM_WERROR "Treat compiler warnings as errors" OFF)
+if(PDM_WERROR)
+  target_compile_options(pdm_build_flags INTERFACE -Werror)
+endif()
 if(PDM_SANITIZE)
   target_compile_options(pdm_build_flags INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -34,7 +39,9 @@ function(pdm_add_library name)
 endfunction()
 
 # pdm_add_test(<lib> SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s])
-# One GoogleTest binary per library folder; CTest names read <lib>/<Suite>.<Test>.
+# One GoogleTest binary per library folder; CTest names read <lib>/<Suite>.<Test>. One label per
+# binary (gtest_discover_tests cannot pass a list): `unit` by default, `slow` for the binaries the
+# sanitizer run in CI leaves out (end-to-end runs of pdm, video encoding, Slurm).
 function(pdm_add_test lib)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT ARG_TIMEOUT)
@@ -55,3 +62,16 @@ function(pdm_add_test lib)
     PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} ${env}
     DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# Source checks CI runs (tools/ci-checks.sh): `cmake --build <dir> --target check-format` and
+# `--target clang-tidy` (over this build tree's compile_commands.json).
+add_custom_target(check-format
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/check-format.sh
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  COMMENT "clang-format 14 check against .clang-format"
+  VERBATIM)
+add_custom_target(clang-tidy
+  COMMAND ${PROJECT_SOURCE_DIR}/tools/clang-tidy.sh --build-dir ${PROJECT_BINARY_DIR}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  COMMENT "clang-tidy (.clang-tidy) over the library, program and test sources"
+  VERBATIM)

@@ -1,29 +1,21 @@
-# libFuzzer targets (cmake --preset fuzz; clang-14). tools/fuzz.sh builds and runs them.
-# The parser libraries are instrumented for coverage (fuzzer-no-link) and sanitizers; the
-# fuzz target links libFuzzer's main.
+# libFuzzer targets (cmake --preset fuzz; clang-14). tools/fuzz.sh builds and runs each over its
+# seed corpus in fuzz/corpus/<target>/. The parser libraries are instrumented for coverage
+# (fuzzer-no-link) and sanitizers; each fuzz target links libFuzzer's main.
 set(PDM_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
-foreach(lib pdm_scenarios pdm_common)
+foreach(lib pdm_common pdm_scenarios pdm_regression pdm_identify pdm_study)
   target_compile_options(${lib} PRIVATE ${PDM_FUZZ_FLAGS})
 endforeach()
 
-add_executable(scenario_fuzz scenario_fuzz.cpp)
-target_compile_options(scenario_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
-target_link_options(scenario_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(scenario_fuzz PRIVATE pdm_build_flags pdm::scenarios)
-set_target_properties(scenario_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+# pdm_add_fuzz_target(<name> <library>): fuzz/<name>.cpp linked with pdm::<library>.
+function(pdm_add_fuzz_target name lib)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(${name} PRIVATE pdm_build_flags pdm::${lib})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+endfunction()
 
-# Trajectory importers (ETH obsmat, frame-id-x-y, CSV).
-target_compile_options(pdm_identify PRIVATE ${PDM_FUZZ_FLAGS})
-add_executable(identify_import_fuzz identify_import_fuzz.cpp)
-target_compile_options(identify_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
-target_link_options(identify_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(identify_import_fuzz PRIVATE pdm_build_flags pdm::identify)
-set_target_properties(identify_import_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
-
-# Study importers (MTurk batch results CSV, site export JSON).
-target_compile_options(pdm_study PRIVATE ${PDM_FUZZ_FLAGS})
-add_executable(study_import_fuzz study_import_fuzz.cpp)
-target_compile_options(study_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
-target_link_options(study_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(study_import_fuzz PRIVATE pdm_build_flags pdm::study)
-set_target_properties(study_import_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+pdm_add_fuzz_target(scenario_fuzz scenarios)         # scenario TOML files
+pdm_add_fuzz_target(identify_import_fuzz identify)   # trajectories: ETH obsmat, frame-id-x-y, CSV
+pdm_add_fuzz_target(study_import_fuzz study)         # MTurk batch results CSV, site export JSON
+pdm_add_fuzz_target(model_file_fuzz regression)      # model files, parameter lists

@@ -1,15 +1,52 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (preset fuzz, clang-14) and runs each for N seconds (default 60)
-# on a corpus seeded from fuzz/corpus/<target>/ and the scenario files. New inputs go to
-# build/fuzz/corpus/<target>/ (not committed); crashes are written to build/fuzz/artifacts/.
-# Usage: tools/fuzz.sh [seconds]
+# Builds the libFuzzer targets (preset fuzz, clang-14) and runs each for N seconds on a working
+# corpus seeded from its committed seeds in fuzz/corpus/<name>/ (plus the scenario files for the
+# scenario target). New inputs go to build/fuzz/corpus/<name>/ (not committed); crashes are
+# written to build/fuzz/artifacts/<name>/ and make this script fail.
+# Usage: tools/fuzz.sh [--seconds N] [target-name...]   (default: 60 s each, every target)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${1:-60}
+
+# Every fuzz target, by corpus name; the executable is build/fuzz/fuzz/<name>_fuzz.
+targets=(scenario identify_import study_import model_file)
+
+seconds=60
+selected=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --seconds) seconds=$2; shift 2 ;;
+    --seconds=*) seconds=${1#*=}; shift ;;
+    [0-9]*) seconds=$1; shift ;;  # the older positional form: tools/fuzz.sh 60
+    -h|--help) sed -n 2,6p "$0"; exit 0 ;;
+    *) selected+=("$1"); shift ;;
+  esac
+done
+[ ${#selected[@]} -gt 0 ] && targets=("${selected[@]}")
+
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz --target scenario_fuzz
-work=build/fuzz/corpus/scenario
-mkdir -p "$work" build/fuzz/artifacts
-cp fuzz/corpus/scenario/* scenarios/*.toml scenarios/examples/*.toml "$work/"
-build/fuzz/fuzz/scenario_fuzz "$work" -max_total_time="$seconds" -max_len=16384 -timeout=10 \
-  -artifact_prefix=build/fuzz/artifacts/ -print_final_stats=1
+cmake --build --preset fuzz --target "${targets[@]/%/_fuzz}"
+
+failed=()
+for name in "${targets[@]}"; do
+  seeds=fuzz/corpus/$name
+  [ -d "$seeds" ] || { echo "fuzz.sh: no seed corpus $seeds" >&2; exit 2; }
+  work=build/fuzz/corpus/$name
+  artifacts=build/fuzz/artifacts/$name/
+  mkdir -p "$work" "$artifacts"
+  cp "$seeds"/* "$work/"
+  if [ "$name" = scenario ]; then cp scenarios/*.toml scenarios/examples/*.toml "$work/"; fi
+  echo "== fuzz $name: ${seconds} s over $(ls "$work" | wc -l) inputs"
+  if ! "build/fuzz/fuzz/${name}_fuzz" "$work" -max_total_time="$seconds" -max_len=16384 \
+      -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts" -print_final_stats=1 \
+      2> "build/fuzz/$name.log"; then
+    tail -40 "build/fuzz/$name.log" >&2
+    failed+=("$name")
+  fi
+  grep -E '^(#[0-9]+.*DONE|stat::number_of_executed_units|stat::new_units_added)' \
+    "build/fuzz/$name.log" || true
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz.sh: crashes or errors in: ${failed[*]} (inputs in build/fuzz/artifacts/)" >&2
+  exit 1
+fi
+echo "fuzz.sh: ${#targets[@]} targets, ${seconds} s each, no crashes"

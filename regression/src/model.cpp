@@ -93,7 +93,7 @@ struct Reader {
     if (!obj.is_object()) fail(path, "expected an object keyed by parameter");
     for (const auto& [key, value] : obj.items()) {
       const bool known = std::any_of(kMotionParameters.begin(), kMotionParameters.end(),
-                                     [&](const auto& info) { return info.key == key; });
+                                     [&key = key](const auto& info) { return info.key == key; });
       if (!known) fail(path + "." + key, "unknown parameter key");
     }
     std::array<double, 5> out{};

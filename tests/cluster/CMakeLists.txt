@@ -4,5 +4,6 @@
 pdm_add_test(cluster
   SOURCES scripts_test.cpp slurm_local_test.cpp
   DEPS pdm::cluster
+  LABELS slow
   TIMEOUT 400)
 add_dependencies(cluster_tests pdm)

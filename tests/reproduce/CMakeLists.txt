@@ -3,6 +3,6 @@ find_package(nlohmann_json 3.11 REQUIRED)
 pdm_add_test(reproduce
   SOURCES interrupt_test.cpp reference_test.cpp reproduce_support.cpp
   DEPS pdm::common nlohmann_json::nlohmann_json
-  LABELS e2e
+  LABELS slow
   TIMEOUT 1500)
 add_dependencies(reproduce_tests pdm)
