@@ -6,7 +6,9 @@
 #   3. fuzz       preset fuzz (clang-14), every target for $PDM_FUZZ_SECONDS s (default 30) over
 #                 its seed corpus (tools/fuzz.sh)
 #   4. sanitize   preset debug (ASan + UBSan): the fast test binaries ($PDM_SANITIZER_TESTS),
-#                 their tests labelled unit (slow binaries carry the label slow instead)
+#                 their tests labelled unit (slow binaries carry the label slow instead),
+#                 less those matching $PDM_SANITIZER_EXCLUDE (many-seed statistical tests that
+#                 take minutes under ASan and add no code paths)
 # Prints the wall time of each step; stops at the first failure.
 # Usage: tools/ci-checks.sh [step...]   (default: all four, in this order)
 set -euo pipefail
@@ -16,6 +18,7 @@ steps=("$@")
 fuzz_seconds=${PDM_FUZZ_SECONDS:-30}
 tidy_base=${PDM_TIDY_BASE:-HEAD~1}
 sanitizer_tests=${PDM_SANITIZER_TESTS:-common_tests scenarios_tests regression_tests study_tests}
+sanitizer_exclude=${PDM_SANITIZER_EXCLUDE:-^regression/(Calibration|Recovery)\.}
 
 step_format() { tools/check-format.sh; }
 
@@ -35,7 +38,7 @@ step_sanitize() {
   # shellcheck disable=SC2086  # a list of target names
   cmake --build --preset debug -j "$(nproc)" --target $sanitizer_tests
   # Binaries not built above have no labels, so -L unit leaves them out.
-  ctest --preset debug -L unit
+  ctest --preset debug -L unit -E "$sanitizer_exclude"
 }
 
 for step in "${steps[@]}"; do
