@@ -38,9 +38,10 @@ void register_all(CLI::App& app) {
 }
 
 }  // namespace
-}  // namespace pdm::cli
 
-int main(int argc, char** argv) {
+/// Builds the command line, runs the chosen verb and maps errors to exit codes: 2 for usage
+/// errors, 1 for input and runtime errors.
+int run(int argc, char** argv) {
   CLI::App app{
       "pdmkit: pedestrian dominance modelling — crowd simulation, stimulus videos, "
       "perception studies, the Pedestrian Dominance Model, and its runtime",
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   app.add_subcommand("help", "list the verbs")->callback([&app] {
     std::fputs(app.help().c_str(), stdout);
   });
-  pdm::cli::register_all(app);
+  register_all(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -69,4 +70,19 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace pdm::cli
+
+int main(int argc, char** argv) {
+  // Building the command line can throw too (allocation, CLI11's construction errors), and an
+  // exception must not leave main.
+  try {
+    return pdm::cli::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pdm: error: %s\n", e.what());
+  } catch (...) {
+    std::fputs("pdm: error: unknown exception\n", stderr);
+  }
+  return 1;
 }

@@ -338,8 +338,17 @@ struct Renderer::Impl {
   }
 
   ~Impl() {
+    // A destructor must not throw: without a current context the GL objects cannot be deleted,
+    // and destroying the context below frees them.
     if (context == nullptr) return;
-    make_current();
+    if (OSMesaMakeCurrent(context, os_buffer.data(), GL_UNSIGNED_BYTE, 1, slot))
+      delete_gl_objects();
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    OSMesaDestroyContext(context);
+    FramebufferSlots::release(slot);
+  }
+
+  void delete_gl_objects() {
     glDeleteBuffers(1, &static_vbo);
     glDeleteBuffers(1, &dynamic_vbo);
     glDeleteBuffers(1, &character_ibo);
@@ -354,9 +363,6 @@ struct Renderer::Impl {
     if (image_depth != 0) glDeleteRenderbuffers(1, &image_depth);
     glDeleteProgram(program);
     glFinish();
-    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-    OSMesaDestroyContext(context);
-    FramebufferSlots::release(slot);
   }
 
   void make_current() {
