@@ -172,8 +172,7 @@ void YuvConverter::convert(const Image& image, YuvFrame& out, int x_offset) {
 // ---- Mp4Writer ---------------------------------------------------------------------------
 
 // The encoder runs on a thread of its own, which overlaps encoding with the caller's rendering
-// of the next frame; at most kQueuedFrames frames wait. (It was introduced while chasing the
-// AVX-512 nondeterminism described at x264_cpu_options(), before its cause was found.)
+// of the next frame; at most kQueuedFrames frames wait.
 struct Mp4Writer::Impl {
   static constexpr std::size_t kQueuedFrames = 3;
   std::filesystem::path path, temp;
