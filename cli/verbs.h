@@ -28,6 +28,5 @@ void register_study_power(CLI::App& app);      // study_power.cpp: `study power`
 void register_identify(CLI::App& app);         // identify.cpp: `identify`
 void register_simulate(CLI::App& app);         // simulate.cpp: `simulate`
 void register_reproduce(CLI::App& app);        // reproduce.cpp: `reproduce`
-void register_cluster(
-    CLI::App& app);  // cluster.cpp: `cluster slurm stimuli|identify`, `cluster merge-identify`
+void register_cluster(CLI::App& app);          // cluster.cpp: `cluster slurm|merge-identify`
 }  // namespace pdm::cli

@@ -1,5 +1,5 @@
-// The OSMesa renderer. Facts from notes/rendering.md drive the design: llvmpipe's geometry stage
-// runs on the calling thread, so characters are skinned on the CPU into one dynamic vertex
+// The OSMesa renderer. Facts in docs/renderer.md ("Drawing") drive the design: llvmpipe's geometry
+// stage runs on the calling thread, so characters are skinned on the CPU into one dynamic vertex
 // buffer and drawn with back-face culling in a single call; MSAA uses multisample
 // renderbuffers resolved by a blit.
 #define GL_GLEXT_PROTOTYPES 1
@@ -28,7 +28,7 @@ constexpr int kFloatsPerVertex = 9;  // position, normal, colour
 
 // llvmpipe allocates and frees large vertex buffers on every draw. With glibc's default
 // settings the heap top is returned to the kernel after each frame and faulted back in on the
-// next, which made some crowd sizes 6-12x slower (notes/rendering.md §1.2). Keep the heap.
+// next, which made some crowd sizes 6-12x slower (docs/renderer.md, "Drawing"). Keep the heap.
 void keep_heap_for_llvmpipe() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -338,8 +338,17 @@ struct Renderer::Impl {
   }
 
   ~Impl() {
+    // A destructor must not throw: without a current context the GL objects cannot be deleted,
+    // and destroying the context below frees them.
     if (context == nullptr) return;
-    make_current();
+    if (OSMesaMakeCurrent(context, os_buffer.data(), GL_UNSIGNED_BYTE, 1, slot))
+      delete_gl_objects();
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    OSMesaDestroyContext(context);
+    FramebufferSlots::release(slot);
+  }
+
+  void delete_gl_objects() {
     glDeleteBuffers(1, &static_vbo);
     glDeleteBuffers(1, &dynamic_vbo);
     glDeleteBuffers(1, &character_ibo);
@@ -354,9 +363,6 @@ struct Renderer::Impl {
     if (image_depth != 0) glDeleteRenderbuffers(1, &image_depth);
     glDeleteProgram(program);
     glFinish();
-    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-    OSMesaDestroyContext(context);
-    FramebufferSlots::release(slot);
   }
 
   void make_current() {

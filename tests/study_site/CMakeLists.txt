@@ -23,7 +23,7 @@ foreach(suite IN ITEMS browser:site served:server)
     add_test(NAME study_site/${name} COMMAND ${CMAKE_COMMAND} -E false)
   endif()
   set_tests_properties(study_site/${name} PROPERTIES
-    LABELS browser
+    LABELS "browser;slow"
     TIMEOUT 400
     ENVIRONMENT "PDM_BIN=$<TARGET_FILE:pdm>")
 endforeach()

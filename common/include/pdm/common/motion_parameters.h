@@ -1,6 +1,6 @@
 #pragma once
 // The five motion parameters of the perception study (paper, Table "Values of Motion
-// Parameters"; DESIGN.md §2) as one table. x_k = (P_k - default_k) / half_range_k.
+// Parameters"; docs/study-design.md) as one table. x_k = (P_k - default_k) / half_range_k.
 #include <array>
 #include <cstddef>
 #include <optional>
