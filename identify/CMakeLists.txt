@@ -5,5 +5,5 @@ pdm_add_library(identify
   SOURCES src/tracks.cpp src/homography.cpp src/estimator.cpp src/synthetic.cpp src/run.cpp
     src/tracker.cpp
   PUBLIC_DEPS pdm::common pdm::regression
-  PRIVATE_DEPS pdm::sim OpenMP::OpenMP_CXX
+  PRIVATE_DEPS pdm::sim
   INSTALL)

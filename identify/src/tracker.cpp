@@ -9,6 +9,7 @@
 
 #include "filter.h"
 #include "pdm/common/error.h"
+#include "pdm/common/parallel.h"
 #include "pdm/common/progress.h"
 #include "pdm/common/text.h"
 
@@ -16,10 +17,13 @@ namespace pdm::identify {
 
 struct Tracker::State {
   State(regression::Model model, const EstimatorSettings& settings, const TrackerOptions& opts)
-      : engine(std::move(model), settings), options(opts) {}
+      : engine(std::move(model), settings), options(opts) {
+    if (settings.threads > 1) pool = std::make_unique<WorkerPool>(settings.threads);
+  }
 
   detail::FilterEngine engine;
   TrackerOptions options;
+  std::unique_ptr<WorkerPool> pool;  // threads > 1: sleeping workers (docs/runtime-api.md "Threads")
   std::map<std::int64_t, detail::Filter> filters;
   // The pedestrians of the last kept frame: their ids (ascending) and snapshot (same order).
   std::vector<std::int64_t> snapshot_ids;
@@ -91,15 +95,11 @@ void Tracker::State::step_frame(double time_s, std::span<const Observation> fram
                                    : detail::kNoEntry;
     stepping.push_back({&it->second, {time_s, o.x_m, o.y_m}, self});
   }
-  const int threads = std::max(1, engine.settings().threads);
-  const long count = static_cast<long>(stepping.size());
-// Small frames run serially: a parallel region per frame costs more than it saves there (and
-// spin-waiting threads on a busy machine cost a lot more).
-#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (count >= 32)
-  for (long k = 0; k < count; ++k) {
-    const Work& w = stepping[static_cast<std::size_t>(k)];
+  // Small frames run serially: handing out work costs more than it saves there.
+  parallel_for(pool.get(), stepping.size(), 4, 32, [&](std::size_t k) {
+    const Work& w = stepping[k];
     engine.step(*w.filter, w.sighting, snapshot, grid, w.self);
-  }
+  });
   for (const Observation* o : starting)
     filters.emplace(o->id, engine.start(o->id, {time_s, o->x_m, o->y_m}));
   // The snapshot of this frame, for the next one.
