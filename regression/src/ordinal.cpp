@@ -266,9 +266,16 @@ Coefficient wald(std::string key, double estimate, double se, double z) {
   return {std::move(key), estimate, se, estimate / se, estimate - z * se, estimate + z * se};
 }
 
+/// The standard normal p-quantile, 0 < p < 1: bisection of Φ(z) = erfc(-z / √2) / 2 to the last
+/// bit (Student's t quantile with huge degrees of freedom loses digits in its continued
+/// fraction).
 double normal_quantile(double p) {
-  // The t quantile with very many degrees of freedom is the normal quantile to double precision.
-  return student_t_quantile(p, 1e12);
+  double lo = -40, hi = 40;
+  for (;;) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) return mid;
+    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+  }
 }
 
 OrdinalFit fit_ordinal_from(const RaterData& data, const OrdinalOptions& options,
