@@ -27,3 +27,11 @@ target_compile_options(study_import_fuzz PRIVATE -fsanitize=fuzzer,address,undef
 target_link_options(study_import_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_libraries(study_import_fuzz PRIVATE pdm_build_flags pdm::study)
 set_target_properties(study_import_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+
+# PDM model files (model.json, every form).
+target_compile_options(pdm_regression PRIVATE ${PDM_FUZZ_FLAGS})
+add_executable(model_json_fuzz model_json_fuzz.cpp)
+target_compile_options(model_json_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(model_json_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(model_json_fuzz PRIVATE pdm_build_flags pdm::regression)
+set_target_properties(model_json_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)

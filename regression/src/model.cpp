@@ -123,7 +123,9 @@ struct Reader {
   }
   std::array<double, 5> parameters(const Json& obj, const std::string& path) const {
     if (!obj.is_object()) fail(path, "expected an object keyed by parameter");
-    for (const auto& [key, value] : obj.items()) {
+    for (const auto& item : obj.items()) {
+      // A named reference, not a structured binding: clang 14 cannot capture bindings in lambdas.
+      const std::string& key = item.key();
       const bool known = std::any_of(kMotionParameters.begin(), kMotionParameters.end(),
                                      [&](const auto& info) { return info.key == key; });
       if (!known) fail(path + "." + key, "unknown parameter key");
@@ -298,6 +300,8 @@ Model model_from_json(std::string_view text, std::string_view source) {
     j = Json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::parse_error& e) {
     r.fail("", std::string("not valid JSON (byte ") + std::to_string(e.byte) + ")");
+  } catch (const nlohmann::json::out_of_range&) {
+    r.fail("", "not valid JSON: a number is out of the range of a double");
   }
   if (!j.is_object()) r.fail("", "expected a JSON object");
   const std::string format = r.text(r.member(j, "", "format"), "format");

@@ -62,6 +62,13 @@ TEST(RaterModelFile, RefusesMembersOfOtherFormsAndBadThresholds) {
   EXPECT_NE(error_of(unknown).find("form: expected"), std::string::npos);
 }
 
+TEST(RaterModelFile, RefusesNumbersBeyondDoubleAsInputError) {
+  std::string huge = model_to_json(mixed_model());
+  huge.replace(huge.find("0.17"), 4, "0.17e60220");  // found by fuzz/model_json_fuzz
+  EXPECT_NE(error_of(huge).find("m.json: not valid JSON: a number is out of the range"),
+            std::string::npos);
+}
+
 TEST(RaterModelFile, OrdinalPredictsTheImpliedDominance) {
   Model m = ordinal_model();
   m.ordinal->rater_sd = 0;
