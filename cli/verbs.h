@@ -13,16 +13,17 @@ namespace pdm::cli {
 CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description);
 
 // One line per verb file; the list in main.cpp calls them in this order.
-void register_vehicle(CLI::App& app);          // vehicle.cpp: `vehicle`
-void register_navigate(CLI::App& app);         // navigate.cpp: `navigate`
-void register_stimuli(CLI::App& app);          // stimuli.cpp: `stimuli design`
-void register_stimuli_build(CLI::App& app);    // stimuli_build.cpp: `stimuli build|merge|analyse`
-void register_study(CLI::App& app);            // study.cpp: `study plan|import|labels`
-void register_study_site(CLI::App& app);       // study_site.cpp: `study site`
-void register_study_serve(CLI::App& app);  // study_serve.cpp: `study serve|status|participants|exclude`
-void register_fit(CLI::App& app);              // fit.cpp: `fit`
-void register_model(CLI::App& app);            // model.cpp: `model predict|show`
-void register_render(CLI::App& app);           // render.cpp: `render`
+void register_vehicle(CLI::App& app);        // vehicle.cpp: `vehicle`
+void register_navigate(CLI::App& app);       // navigate.cpp: `navigate`
+void register_stimuli(CLI::App& app);        // stimuli.cpp: `stimuli design`
+void register_stimuli_build(CLI::App& app);  // stimuli_build.cpp: `stimuli build|merge|analyse`
+void register_study(CLI::App& app);          // study.cpp: `study plan|import|labels`
+void register_study_site(CLI::App& app);     // study_site.cpp: `study site`
+void register_study_serve(
+    CLI::App& app);                   // study_serve.cpp: `study serve|status|participants|exclude`
+void register_fit(CLI::App& app);     // fit.cpp: `fit`
+void register_model(CLI::App& app);   // model.cpp: `model predict|show`
+void register_render(CLI::App& app);  // render.cpp: `render`
 void register_simulate_raters(CLI::App& app);  // simulate_raters.cpp: `study simulate-raters`
 void register_study_power(CLI::App& app);      // study_power.cpp: `study power`
 void register_identify(CLI::App& app);         // identify.cpp: `identify`

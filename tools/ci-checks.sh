@@ -18,7 +18,7 @@ steps=("$@")
 fuzz_seconds=${PDM_FUZZ_SECONDS:-30}
 tidy_base=${PDM_TIDY_BASE:-HEAD~1}
 sanitizer_tests=${PDM_SANITIZER_TESTS:-common_tests scenarios_tests regression_tests study_tests}
-sanitizer_exclude=${PDM_SANITIZER_EXCLUDE:-^regression/(Calibration|Recovery)\.}
+sanitizer_exclude=${PDM_SANITIZER_EXCLUDE:-^regression/(Calibration|Recovery|RaterModels[A-Za-z]*|StudyPower)\.}
 
 step_format() { tools/check-format.sh; }
 

@@ -23,7 +23,8 @@ struct Tracker::State {
 
   detail::FilterEngine engine;
   TrackerOptions options;
-  std::unique_ptr<WorkerPool> pool;  // threads > 1: sleeping workers (docs/runtime-api.md "Threads")
+  std::unique_ptr<WorkerPool>
+      pool;  // threads > 1: sleeping workers (docs/runtime-api.md "Threads")
   std::map<std::int64_t, detail::Filter> filters;
   // The pedestrians of the last kept frame: their ids (ascending) and snapshot (same order).
   std::vector<std::int64_t> snapshot_ids;
