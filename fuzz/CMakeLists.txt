@@ -20,3 +20,4 @@ pdm_add_fuzz_target(identify_import_fuzz identify)   # trajectories: ETH obsmat,
 pdm_add_fuzz_target(study_import_fuzz study)         # MTurk batch results CSV, site export JSON
 pdm_add_fuzz_target(model_file_fuzz regression)      # model files (every form), parameter lists
 pdm_add_fuzz_target(study_server_fuzz study)         # study server requests (StudyService::handle, no sockets)
+pdm_add_fuzz_target(tracker_observe_fuzz identify)  # the streaming Tracker: observe() frames and estimate() queries

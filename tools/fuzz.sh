@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # Every fuzz target, by corpus name; the executable is build/fuzz/fuzz/<name>_fuzz.
-targets=(scenario identify_import study_import model_file study_server)
+targets=(scenario identify_import study_import model_file study_server tracker_observe)
 
 seconds=60
 selected=()
