@@ -4,6 +4,7 @@
 // format_mturk_batch_results must re-read to the same answers (a refused re-parse aborts).
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -30,7 +31,8 @@ void check_round_trip(const std::vector<pdm::study::SlotResponse>& responses) {
   std::optional<pdm::study::MturkBatch> again;
   try {
     again = pdm::study::parse_mturk_batch_results(text, "fuzz-rewritten.csv");
-  } catch (const pdm::InputError&) {
+  } catch (const pdm::InputError& e) {
+    std::fprintf(stderr, "re-parse of the written batch refused: %s\n", e.what());
     __builtin_trap();
   }
   if (again->rows.size() != responses.size()) __builtin_trap();

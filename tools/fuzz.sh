@@ -37,7 +37,7 @@ for name in "${targets[@]}"; do
   if [ "$name" = scenario ]; then cp scenarios/*.toml scenarios/examples/*.toml "$work/"; fi
   echo "== fuzz $name: ${seconds} s over $(ls "$work" | wc -l) inputs"
   if ! "build/fuzz/fuzz/${name}_fuzz" "$work" -max_total_time="$seconds" -max_len=16384 \
-      -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts" -print_final_stats=1 \
+      -seed=1 -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts" -print_final_stats=1 \
       2> "build/fuzz/$name.log"; then
     tail -40 "build/fuzz/$name.log" >&2
     failed+=("$name")

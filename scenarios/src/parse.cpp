@@ -578,8 +578,9 @@ Scenario read_root(const Reader& root) {
 /// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour in a release build) on some
 /// non-ASCII code points where it tests for whitespace (upstream issues #190 and #295, found
 /// here by fuzzing). TOML allows non-ASCII only inside strings and comments, so we reject it
-/// elsewhere before toml++ sees it, and also right after a line-ending backslash in a
-/// multi-line basic string (the trigger of #190).
+/// elsewhere before toml++ sees it, right after a line-ending backslash in a multi-line basic
+/// string (the trigger of #190), and right after an escaping backslash in a basic string (no
+/// TOML escape is a non-ASCII character; toml++ reaches the same point there).
 void reject_unsafe_non_ascii(std::string_view text, const std::string& source) {
   enum class State { normal, comment, basic, literal, ml_basic, ml_literal };
   State state = State::normal;
@@ -598,6 +599,9 @@ void reject_unsafe_non_ascii(std::string_view text, const std::string& source) {
       column = 0;
     }
     const auto starts = [&](std::string_view token) { return text.substr(i).starts_with(token); };
+    const auto escapes_non_ascii = [&](std::size_t at) {
+      return at + 1 < text.size() && static_cast<unsigned char>(text[at + 1]) >= 0x80;
+    };
     switch (state) {
       case State::normal:
         if (c >= 0x80) fail("outside a string or comment");
@@ -616,9 +620,10 @@ void reject_unsafe_non_ascii(std::string_view text, const std::string& source) {
         if (c == '\n') state = State::normal;
         break;
       case State::basic:
-        if (c == '\\')
+        if (c == '\\') {
+          if (escapes_non_ascii(i)) fail("after a backslash (not a TOML escape)");
           ++i, ++column;
-        else if (c == '"' || c == '\n')
+        } else if (c == '"' || c == '\n')
           state = State::normal;
         break;
       case State::literal:
@@ -635,6 +640,8 @@ void reject_unsafe_non_ascii(std::string_view text, const std::string& source) {
             ++j;
           if (j < text.size() && text[j] == '\n')
             after_line_continuation = true;
+          else if (escapes_non_ascii(i))
+            fail("after a backslash (not a TOML escape)");
           else
             ++i, ++column;  // an escape: skip the escaped character
         } else if (starts("\"\"\"")) {

@@ -189,6 +189,8 @@ SlotResponse read_row(const RowFields& f, const std::vector<int>& positions) {
   r.requester_feedback = f.cell("RequesterFeedback");
   r.accept_time_utc_s = parse_time_cell(f, "AcceptTime");
   r.submit_time_utc_s = parse_time_cell(f, "SubmitTime");
+  if (r.accept_time_utc_s && r.submit_time_utc_s && *r.submit_time_utc_s < *r.accept_time_utc_s)
+    f.fail("SubmitTime", "earlier than AcceptTime \"" + f.cell("AcceptTime") + "\"");
   if (const std::string w = f.cell("WorkTimeInSeconds"); !w.empty()) {
     const auto n = parse_int(w);
     if (!n || *n < 0)

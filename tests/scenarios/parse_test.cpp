@@ -338,6 +338,12 @@ TEST(ScenarioParse, NonAsciiThatTomlppMishandlesIsRejectedCleanly) {
   EXPECT_EQ(error_of("s = \"\"\"\\\n\xc2\xa7\"\"\"\n"),
             "bad.toml:2:1: TOML syntax error: non-ASCII character right after a line-ending "
             "backslash in a multi-line string");
+  EXPECT_EQ(error_of("s = \"\"\"\\\xc2\xa7\"\"\"\n"),
+            "bad.toml:1:8: TOML syntax error: non-ASCII character after a backslash (not a TOML "
+            "escape)");
+  EXPECT_EQ(error_of("s = \"\\\xc2\xa7\"\n"),
+            "bad.toml:1:6: TOML syntax error: non-ASCII character after a backslash (not a TOML "
+            "escape)");
   // Non-ASCII inside strings and comments stays allowed.
   const std::string text = replace_once(kValid, "name = \"tiny\"",
                                         "name = \"tiny\"  # \xc2\xa7 comment\n"
