@@ -599,8 +599,11 @@ void reject_unsafe_non_ascii(std::string_view text, const std::string& source) {
       column = 0;
     }
     const auto starts = [&](std::string_view token) { return text.substr(i).starts_with(token); };
+    // A backslash at `at` whose next character after spaces and tabs is non-ASCII.
     const auto escapes_non_ascii = [&](std::size_t at) {
-      return at + 1 < text.size() && static_cast<unsigned char>(text[at + 1]) >= 0x80;
+      std::size_t j = at + 1;
+      while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r')) ++j;
+      return j < text.size() && static_cast<unsigned char>(text[j]) >= 0x80;
     };
     switch (state) {
       case State::normal:

@@ -341,6 +341,9 @@ TEST(ScenarioParse, NonAsciiThatTomlppMishandlesIsRejectedCleanly) {
   EXPECT_EQ(error_of("s = \"\"\"\\\xc2\xa7\"\"\"\n"),
             "bad.toml:1:8: TOML syntax error: non-ASCII character after a backslash (not a TOML "
             "escape)");
+  EXPECT_EQ(error_of("s = \"\"\"\\ \xc2\xa7\"\"\"\n"),
+            "bad.toml:1:8: TOML syntax error: non-ASCII character after a backslash (not a TOML "
+            "escape)");
   EXPECT_EQ(error_of("s = \"\\\xc2\xa7\"\n"),
             "bad.toml:1:6: TOML syntax error: non-ASCII character after a backslash (not a TOML "
             "escape)");
