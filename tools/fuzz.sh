@@ -3,7 +3,8 @@
 # corpus seeded from its committed seeds in fuzz/corpus/<name>/ (plus the scenario files for the
 # scenario target). New inputs go to build/fuzz/corpus/<name>/ (not committed); crashes are
 # written to build/fuzz/artifacts/<name>/ and make this script fail.
-# Usage: tools/fuzz.sh [--seconds N] [target-name...]   (default: 60 s each, every target)
+# Usage: tools/fuzz.sh [--seconds N] [target-name...]   (default: 60 s each, every target;
+#        PDM_FUZZ_RUNS=N instead: N inputs each from the seeds, a fixed seed, the same everywhere)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -35,8 +36,17 @@ for name in "${targets[@]}"; do
   mkdir -p "$work" "$artifacts"
   cp "$seeds"/* "$work/"
   if [ "$name" = scenario ]; then cp scenarios/*.toml scenarios/examples/*.toml "$work/"; fi
-  echo "== fuzz $name: ${seconds} s over $(ls "$work" | wc -l) inputs"
-  if ! "build/fuzz/fuzz/${name}_fuzz" "$work" -max_total_time="$seconds" -max_len=16384 \
+  # PDM_FUZZ_RUNS=N: a fixed number of inputs from a fresh working corpus with a fixed seed, so
+  # the run is the same on every machine (what CI runs); otherwise $seconds of fuzzing.
+  if [ -n "${PDM_FUZZ_RUNS:-}" ]; then
+    rm -rf "$work" && mkdir -p "$work" && cp "$seeds"/* "$work/"
+    budget=(-runs="$PDM_FUZZ_RUNS")
+    echo "== fuzz $name: $PDM_FUZZ_RUNS runs over $(ls "$work" | wc -l) inputs"
+  else
+    budget=(-max_total_time="$seconds")
+    echo "== fuzz $name: ${seconds} s over $(ls "$work" | wc -l) inputs"
+  fi
+  if ! "build/fuzz/fuzz/${name}_fuzz" "$work" "${budget[@]}" -max_len=16384 \
       -seed=1 -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts" -print_final_stats=1 \
       2> "build/fuzz/$name.log"; then
     tail -40 "build/fuzz/$name.log" >&2
@@ -49,4 +59,4 @@ if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: crashes or errors in: ${failed[*]} (inputs in build/fuzz/artifacts/)" >&2
   exit 1
 fi
-echo "fuzz.sh: ${#targets[@]} targets, ${seconds} s each, no crashes"
+echo "fuzz.sh: ${#targets[@]} targets, ${PDM_FUZZ_RUNS:+$PDM_FUZZ_RUNS runs}${PDM_FUZZ_RUNS:-$seconds s} each, no crashes"
