@@ -59,4 +59,6 @@ if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: crashes or errors in: ${failed[*]} (inputs in build/fuzz/artifacts/)" >&2
   exit 1
 fi
-echo "fuzz.sh: ${#targets[@]} targets, ${PDM_FUZZ_RUNS:+$PDM_FUZZ_RUNS runs}${PDM_FUZZ_RUNS:-$seconds s} each, no crashes"
+budget_text="${seconds} s"
+[ -n "${PDM_FUZZ_RUNS:-}" ] && budget_text="$PDM_FUZZ_RUNS runs"
+echo "fuzz.sh: ${#targets[@]} targets, $budget_text each, no crashes"
