@@ -8,7 +8,8 @@
 #   4. sanitize   preset debug (ASan + UBSan): the fast test binaries ($PDM_SANITIZER_TESTS),
 #                 their tests labelled unit (slow binaries carry the label slow instead),
 #                 less those matching $PDM_SANITIZER_EXCLUDE (many-seed statistical tests that
-#                 take minutes under ASan and add no code paths)
+#                 take minutes under ASan and add no code paths, and the tests that run the pdm
+#                 binary, which this step does not build)
 # Prints the wall time of each step; stops at the first failure.
 # Usage: tools/ci-checks.sh [step...]   (default: all four, in this order)
 set -euo pipefail
@@ -18,7 +19,7 @@ steps=("$@")
 fuzz_seconds=${PDM_FUZZ_SECONDS:-30}
 tidy_base=${PDM_TIDY_BASE:-HEAD~1}
 sanitizer_tests=${PDM_SANITIZER_TESTS:-common_tests scenarios_tests regression_tests study_tests}
-sanitizer_exclude=${PDM_SANITIZER_EXCLUDE:-^regression/(Calibration|Recovery|RaterModels[A-Za-z]*|StudyPower)\.}
+sanitizer_exclude=${PDM_SANITIZER_EXCLUDE:-^(regression/(Calibration|Recovery|RaterModels[A-Za-z]*|StudyPower)|scenarios/PdmSimulate)\.}
 
 step_format() { tools/check-format.sh; }
 
