@@ -202,7 +202,7 @@ TEST(Estimator, SharedEthSequenceEndToEnd) {
 }
 
 // A walker who arrives at a goal and stands there (RVO2's goal rule: it slows down over the last
-// second and stops). Session 2's filter read the standing frames as a slow walker and dragged the
+// second and stops). A walker-only filter reads the standing frames as a slow walker and drags the
 // preferred speed down; the walking/standing switching model leaves those steps out of the
 // preferred speed and takes it back to before the slow-down (stop_lookback_s). Observed at 0.4 s
 // with sigma 0.05 m; the last 12 s of the track are standing.
