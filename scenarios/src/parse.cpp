@@ -602,7 +602,8 @@ void reject_unsafe_non_ascii(std::string_view text, const std::string& source) {
     // A backslash at `at` whose next character after spaces and tabs is non-ASCII.
     const auto escapes_non_ascii = [&](std::size_t at) {
       std::size_t j = at + 1;
-      while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r')) ++j;
+      while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r'))
+        ++j;
       return j < text.size() && static_cast<unsigned char>(text[j]) >= 0x80;
     };
     switch (state) {
