@@ -352,22 +352,35 @@ RaterLoocv leave_one_video_out_mixed(const RaterData& data, const MixedOptions& 
                                     std::log(full.variances[1].sd / full.variances[2].sd)};
   const MatrixXd x = detail::video_design(data, options.intercept);
   RaterLoocv out;
-  double abs_sum = 0, sq_sum = 0;
   for (int v = 0; v < static_cast<int>(data.videos.rows.size()); ++v) {
     const MixedFit f = detail::fit_mixed_from(without_video(data, v), options, start);
     double pred = 0;
     for (Eigen::Index j = 0; j < x.cols(); ++j)
       pred += x(v, j) * f.coefficients[static_cast<size_t>(j)].estimate;
-    const double err = std::fabs(data.videos.rows[static_cast<size_t>(v)].d - pred);
-    out.predicted.push_back(pred);
-    out.abs_error.push_back(err);
+    detail::record_left_out(out, data.videos.rows[static_cast<size_t>(v)].d, pred);
+  }
+  detail::finish_left_out(out);
+  return out;
+}
+
+namespace detail {
+
+void record_left_out(RaterLoocv& out, double observed, double predicted) {
+  out.predicted.push_back(predicted);
+  out.abs_error.push_back(std::fabs(observed - predicted));
+}
+
+void finish_left_out(RaterLoocv& out) {
+  double abs_sum = 0, sq_sum = 0;
+  for (const double err : out.abs_error) {
     abs_sum += err;
     sq_sum += err * err;
   }
-  const auto n = static_cast<double>(out.predicted.size());
+  const auto n = static_cast<double>(out.abs_error.size());
   out.mae = abs_sum / n;
   out.rmse = std::sqrt(sq_sum / n);
-  return out;
 }
+
+}  // namespace detail
 
 }  // namespace pdm::regression

@@ -379,22 +379,15 @@ RaterLoocv leave_one_video_out_ordinal(const RaterData& data, const OrdinalOptio
   const auto start = parameters_of(full);
   const MatrixXd x = detail::video_design(data, false);
   RaterLoocv out;
-  double abs_sum = 0, sq_sum = 0;
   for (int v = 0; v < static_cast<int>(data.videos.rows.size()); ++v) {
     const OrdinalFit f = fit_ordinal_from(without_video(data, v), options, start, false);
     double eta = 0;
     for (int k = 0; k < 5; ++k)
       eta += x(v, k) * f.coefficients[static_cast<size_t>(k)].estimate;
     const double pred = implied_dominance(f.threshold_values(), eta, f.rater.sd);
-    const double err = std::fabs(data.videos.rows[static_cast<size_t>(v)].d - pred);
-    out.predicted.push_back(pred);
-    out.abs_error.push_back(err);
-    abs_sum += err;
-    sq_sum += err * err;
+    detail::record_left_out(out, data.videos.rows[static_cast<size_t>(v)].d, pred);
   }
-  const auto n = static_cast<double>(out.predicted.size());
-  out.mae = abs_sum / n;
-  out.rmse = std::sqrt(sq_sum / n);
+  detail::finish_left_out(out);
   return out;
 }
 

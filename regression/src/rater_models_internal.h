@@ -18,4 +18,9 @@ Eigen::MatrixXd video_design(const RaterData& data, bool intercept);
 MixedFit fit_mixed_from(const RaterData& data, const MixedOptions& options,
                         std::array<double, 2> start);
 
+/// Appends one left-out video's prediction and its absolute error to `out`.
+void record_left_out(RaterLoocv& out, double observed, double predicted);
+/// Sets `out`'s MAE and RMSE from the recorded errors.
+void finish_left_out(RaterLoocv& out);
+
 }  // namespace pdm::regression::detail
