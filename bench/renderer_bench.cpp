@@ -101,18 +101,20 @@ void BM_Encode1920x540(benchmark::State& state) {
   RenderSettings s;
   sim::Trajectory short_traj = crowd().trajectory;
   short_traj.times_s.resize(60);
-  short_traj.positions.resize(60 * 41);
-  short_traj.velocities.resize(60 * 41);
+  constexpr std::size_t kFrames = 60, kAgents = 41;
+  short_traj.positions.resize(kFrames * kAgents);
+  short_traj.velocities.resize(kFrames * kAgents);
   const FrameSequence half = render_sequence(crowd().scene, short_traj, s, &character());
   std::vector<YuvFrame> composites(half.size());
   for (std::size_t i = 0; i < half.size(); ++i) {
     composites[i].resize(1920, 540);
-    for (int r = 0; r < 540; ++r) {
-      for (int side = 0; side < 2; ++side)
-        std::copy_n(half.frames[(i + side * 17) % half.size()].y() + r * 960, 960,
-                    composites[i].y() + r * 1920 + side * 960);
+    for (std::ptrdiff_t r = 0; r < 540; ++r) {
+      for (std::ptrdiff_t side = 0; side < 2; ++side)
+        std::copy_n(
+            half.frames[(i + static_cast<std::size_t>(side) * 17) % half.size()].y() + r * 960, 960,
+            composites[i].y() + r * 1920 + side * 960);
     }
-    std::fill(composites[i].u(), composites[i].u() + 960 * 270 * 2, 128);
+    std::fill(composites[i].u(), composites[i].u() + std::ptrdiff_t{960} * 270 * 2, 128);
   }
   const auto path = std::filesystem::temp_directory_path() / "pdm_renderer_bench.mp4";
   std::size_t frames = 0;

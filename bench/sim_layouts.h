@@ -33,8 +33,9 @@ inline std::vector<Placement> grid_placements(int n) {
   const float half = 0.5F * static_cast<float>(side - 1) * 4.0F;
   std::vector<Placement> out;
   for (int i = 0; i < n; ++i) {
-    const float x = static_cast<float>(i % side) * 4.0F - half + jitter();
-    const float y = static_cast<float>(i / side) * 4.0F - half + jitter();
+    const int column = i % side, row = i / side;
+    const float x = static_cast<float>(column) * 4.0F - half + jitter();
+    const float y = static_cast<float>(row) * 4.0F - half + jitter();
     out.push_back({{x, y}, {-x, -y}});
   }
   return out;

@@ -16,7 +16,7 @@ namespace pdm::cli {
 namespace {
 
 // Accepts "2", "2s" or "2.5 s".
-double parse_seconds(std::string text, const std::string& option) {
+double parse_seconds(const std::string& text, const std::string& option) {
   std::string_view v = trim(text);
   if (!v.empty() && v.back() == 's') v.remove_suffix(1);
   const auto value = parse_double(trim(v));

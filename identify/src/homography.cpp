@@ -16,7 +16,7 @@ Eigen::Matrix3d to_matrix(const Homography& homography) {
   Eigen::Matrix3d m;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
-      m(r, c) = homography.h[static_cast<std::size_t>(3 * r + c)];
+      m(r, c) = homography.h[3 * static_cast<std::size_t>(r) + static_cast<std::size_t>(c)];
   return m;
 }
 
@@ -24,7 +24,7 @@ Homography from_matrix(const Eigen::Matrix3d& m) {
   Homography out;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
-      out.h[static_cast<std::size_t>(3 * r + c)] = m(r, c);
+      out.h[3 * static_cast<std::size_t>(r) + static_cast<std::size_t>(c)] = m(r, c);
   return out;
 }
 

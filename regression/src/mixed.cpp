@@ -178,7 +178,8 @@ class RemlProblem {
   Eigen::SparseMatrix<double> matrix(double tr, double tv) const {
     const int q = raters_ + videos_;
     std::vector<Eigen::Triplet<double>> t;
-    t.reserve(static_cast<size_t>(q + 2 * pairs_.size() + 2 * q * p_ + p_ * p_));
+    const size_t qs = static_cast<size_t>(q), ps = static_cast<size_t>(p_);
+    t.reserve(qs + 2 * pairs_.size() + 2 * qs * ps + ps * ps);
     for (int r = 0; r < raters_; ++r)
       t.emplace_back(r, r, tr * tr * count_r_(r) + 1.0);
     for (int v = 0; v < videos_; ++v)

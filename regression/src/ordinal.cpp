@@ -107,8 +107,8 @@ Parameters unpack(const std::vector<double>& x) {
   for (size_t k = 1; k < 4; ++k)
     p.alpha[k] = p.alpha[k - 1] + std::exp(x[k]);
   p.beta = VectorXd(5);
-  for (int k = 0; k < 5; ++k)
-    p.beta(k) = x[static_cast<size_t>(4 + k)];
+  for (size_t k = 0; k < 5; ++k)
+    p.beta(static_cast<Eigen::Index>(k)) = x[4 + k];
   p.sigma = std::exp(x[9]);
   return p;
 }

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -579,7 +580,7 @@ std::vector<std::uint8_t> build_glb() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int write_character(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: make_character OUT.glb\n");
     return 2;
@@ -599,4 +600,13 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return write_character(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "make_character: %s\n", e.what());
+    return 1;
+  }
 }

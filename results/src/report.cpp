@@ -59,7 +59,7 @@ std::string html_escape(std::string_view s) {
   return out;
 }
 
-std::string md_cell(std::string s) {
+std::string md_cell(const std::string& s) {
   std::string out;
   for (char c : s)
     out += c == '|' ? std::string("\\|") : std::string(1, c);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -448,7 +449,8 @@ StageResult stage_identify(Context& c) {
   }
   std::sort(d.begin(), d.end());
   const auto q = [&](double p) {
-    return d.empty() ? 0.0 : d[static_cast<size_t>(p * static_cast<double>(d.size() - 1) + 0.5)];
+    return d.empty() ? 0.0
+                     : d[static_cast<size_t>(std::llround(p * static_cast<double>(d.size() - 1)))];
   };
   Json summary{{"skipped", false},
                {"source", "ETH seq_eth obsmat.txt"},

@@ -140,8 +140,9 @@ std::optional<sim::Vec2> group_goal(const GroupSpec& g, std::size_t i, sim::Vec2
       return start + g.goal_offset;
     case GoalRule::grid: {
       const auto columns = static_cast<std::size_t>(std::max(g.columns, 1));
-      return sim::Vec2{g.goal_origin.x + static_cast<float>(i % columns) * g.goal_spacing_m.x,
-                       g.goal_origin.y + static_cast<float>(i / columns) * g.goal_spacing_m.y};
+      const std::size_t column = i % columns, row = i / columns;
+      return sim::Vec2{g.goal_origin.x + static_cast<float>(column) * g.goal_spacing_m.x,
+                       g.goal_origin.y + static_cast<float>(row) * g.goal_spacing_m.y};
     }
     case GoalRule::antipode:
       // RVO2's Circle: goal = -position (exactly), so jitter does not move the goal.

@@ -56,12 +56,14 @@ std::int64_t days_from_civil(int y, unsigned m, unsigned d) {
 // to 2:00 PDT on the first Sunday of November (09:00 UTC).
 bool pacific_dst(std::int64_t utc_s) {
   using namespace std::chrono;
-  const auto local_days = floor<days>(sys_seconds{seconds{utc_s - 8 * 3600}});
+  const auto local_days = floor<days>(sys_seconds{seconds{utc_s - std::int64_t{8} * 3600}});
   const int y = static_cast<int>(year_month_day{local_days}.year());
   const std::int64_t start =
-      sys_days{year{y} / March / Sunday[2]}.time_since_epoch().count() * 86400 + 10 * 3600;
+      sys_days{year{y} / March / Sunday[2]}.time_since_epoch().count() * 86400 +
+      std::int64_t{10} * 3600;
   const std::int64_t end =
-      sys_days{year{y} / November / Sunday[1]}.time_since_epoch().count() * 86400 + 9 * 3600;
+      sys_days{year{y} / November / Sunday[1]}.time_since_epoch().count() * 86400 +
+      std::int64_t{9} * 3600;
   return utc_s >= start && utc_s < end;
 }
 
@@ -269,7 +271,7 @@ std::optional<std::int64_t> parse_mturk_time(std::string_view text) {
 std::string format_mturk_time(std::int64_t utc_s) {
   using namespace std::chrono;
   const bool dst = pacific_dst(utc_s);
-  const std::int64_t local = utc_s + (dst ? -7 : -8) * 3600;
+  const std::int64_t local = utc_s + std::int64_t{dst ? -7 : -8} * 3600;
   const auto d = floor<days>(sys_seconds{seconds{local}});
   const year_month_day ymd{d};
   const long sec = static_cast<long>(local - d.time_since_epoch().count() * 86400);
@@ -407,7 +409,8 @@ std::string format_mturk_batch_results(std::span<const SlotResponse> responses,
   std::string annotation = "BatchId:" + std::to_string(o.batch_id) + ";";
   if (o.original_hit_template_id > 0)
     annotation += "OriginalHitTemplateId:" + std::to_string(o.original_hit_template_id) + ";";
-  const std::int64_t lifetime_s = 7 * 86400, auto_approval_s = 3 * 86400;
+  const std::int64_t lifetime_s = std::int64_t{7} * 86400,
+                     auto_approval_s = std::int64_t{3} * 86400;
   for (size_t n = 0; n < responses.size(); ++n) {
     const SlotResponse& r = responses[n];
     const std::int64_t accept =
@@ -495,8 +498,8 @@ void make_synthetic_batch(std::span<SlotResponse> responses, MturkBatchOptions& 
   for (size_t n = 0; n < responses.size(); ++n) {
     SlotResponse& r = responses[n];
     Rng rng(stream_seed(seed, kSyntheticStream, n));
-    const std::int64_t accept =
-        o.creation_time_utc_s + 300 + static_cast<std::int64_t>(rng.below(5 * 86400));
+    const std::int64_t accept = o.creation_time_utc_s + 300 +
+                                static_cast<std::int64_t>(rng.below(std::uint64_t{5} * 86400));
     r.hit_id = random_token(rng, 30);
     std::string assignment = random_token(rng, 30);
     if (r.assignment_id.empty()) r.assignment_id = std::move(assignment);

@@ -21,18 +21,21 @@ using Block = std::vector<int>;  // indices into a scenario's question list
 // Pair co-occurrence counts of V videos, with the sum of squares kept up to date.
 class PairCounts {
  public:
-  explicit PairCounts(int v) : v_(v), c_(static_cast<size_t>(v * v), 0) {}
-  int get(int a, int b) const { return c_[static_cast<size_t>(a * v_ + b)]; }
+  explicit PairCounts(int v) : v_(v), c_(static_cast<size_t>(v) * static_cast<size_t>(v), 0) {}
+  int get(int a, int b) const { return c_[index(a, b)]; }
   /// Adds d to pair (a, b); returns the change of the sum of squares.
   long add(int a, int b, int d) {
-    int& x = c_[static_cast<size_t>(a * v_ + b)];
+    int& x = c_[index(a, b)];
     const long before = static_cast<long>(x) * x;
     x += d;
-    c_[static_cast<size_t>(b * v_ + a)] = x;
+    c_[index(b, a)] = x;
     return static_cast<long>(x) * x - before;
   }
 
  private:
+  size_t index(int a, int b) const {
+    return static_cast<size_t>(a) * static_cast<size_t>(v_) + static_cast<size_t>(b);
+  }
   int v_;
   std::vector<int> c_;
 };

@@ -139,7 +139,7 @@ void serve(const ServerOptions& o) {
     add_missing_security_headers(res);
   });
   server.set_exception_handler(
-      [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+      [](const httplib::Request&, httplib::Response& res, const std::exception_ptr&) {
         res.status = 500;
         res.set_content(R"({"error": "internal error"})", "application/json");
         add_missing_security_headers(res);
@@ -155,7 +155,7 @@ void serve(const ServerOptions& o) {
   }
   std::atomic<bool> done{false};
   std::thread waiter([&] {
-    const timespec tick{0, 200 * 1000 * 1000};
+    const timespec tick{0, 200'000'000L};
     while (!done) {
       if (sigtimedwait(&stop_signals, nullptr, &tick) > 0) {
         server.stop();

@@ -39,7 +39,7 @@ bool matches(const std::string& s, const char* pattern) {
 // A request body: a JSON object with only the listed keys; each getter checks its field.
 class Body {
  public:
-  Body(const std::string& text, std::set<std::string> allowed) {
+  Body(const std::string& text, const std::set<std::string>& allowed) {
     json_ = Json::parse(text, nullptr, /*allow_exceptions=*/false);
     if (json_.is_discarded() || !json_.is_object())
       throw ApiError(400, "body: expected a JSON object");

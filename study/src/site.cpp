@@ -107,7 +107,7 @@ std::string dump_json(const Json& j, int indent, std::string_view field) {
 
 /// JSON for an HTML <script> element: '<', '>' and '&' only occur inside strings, where the
 /// \u escapes mean the same characters, so "</script>" can never end the element early.
-std::string script_safe(std::string json) {
+std::string script_safe(const std::string& json) {
   std::string out;
   out.reserve(json.size());
   for (char c : json) {

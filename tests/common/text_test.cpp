@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
 #include <cstring>
 
 #include "pdm/common/motion_parameters.h"
@@ -14,7 +16,8 @@ TEST(Text, FloatFormattingRoundTripsBitForBit) {
     const auto parsed = parse_double(format_float(value));
     ASSERT_TRUE(parsed);
     const float back = static_cast<float>(*parsed);
-    EXPECT_EQ(std::memcmp(&back, &value, sizeof value), 0) << format_float(value);
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(back), std::bit_cast<std::uint32_t>(value))
+        << format_float(value);
   }
 }
 

@@ -233,7 +233,8 @@ TEST(Tracks, UnitsScaleEveryTextFormat) {
   for (const auto& [unit, per_metre] :
        {std::pair{LengthUnit::m, 1.0}, {LengthUnit::cm, 100.0}, {LengthUnit::mm, 1000.0}}) {
     SCOPED_TRACE(std::string(length_unit_name(unit)));
-    auto v = [&](double metres) { return format_double(metres * per_metre); };
+    const double scale = per_metre;
+    auto v = [scale](double metres) { return format_double(metres * scale); };
     const std::string eth =
         "0 1 " + v(1) + " 0 " + v(2) + " 0 0 0\n6 1 " + v(1.5) + " 0 " + v(2) + " 0 0 0\n";
     const std::string xy4 = "0 1 " + v(1) + " " + v(2) + "\n10 1 " + v(1.5) + " " + v(2) + "\n";
@@ -308,7 +309,9 @@ TEST(Tracks, HomographyRoundTripImportsPixelTracksAsWorldMetres) {
   std::string h_text = "# world = H * [u v 1]\r\n";
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c)
-      h_text += "  " + format_double(kPerspectiveH[static_cast<std::size_t>(3 * r + c)]);
+      h_text +=
+          "  " + format_double(
+                     kPerspectiveH[3 * static_cast<std::size_t>(r) + static_cast<std::size_t>(c)]);
     h_text += "\r\n";
   }
   const Homography h = parse_homography(h_text, "H.txt");

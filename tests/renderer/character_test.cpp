@@ -94,7 +94,8 @@ TEST(CharacterErrors, CorruptModelIsOneLineErrorNamingTheFile) {
   const auto path = pdm::testing::temp_dir() / "broken.glb";
   {
     std::ofstream out(path, std::ios::binary);
-    out << "glTF\x02\x00\x00\x00 this is not a model";
+    constexpr char kHeader[] = "glTF\x02\x00\x00\x00 this is not a model";
+    out.write(kHeader, sizeof kHeader - 1);
   }
   const std::string message = error_of(path);
   EXPECT_NE(message.find("broken.glb"), std::string::npos) << message;

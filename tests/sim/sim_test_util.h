@@ -55,10 +55,9 @@ inline World grid_world(int n, std::uint64_t seed, bool pillars, float spacing_m
   const float half = 0.5F * static_cast<float>(side - 1) * spacing_m;
   int placed = 0;
   for (int cell = 0; placed < n; ++cell) {
-    const float x =
-        static_cast<float>(cell % side) * spacing_m - half + draw(rng, -jitter_m, jitter_m);
-    const float y =
-        static_cast<float>(cell / side) * spacing_m - half + draw(rng, -jitter_m, jitter_m);
+    const auto column = cell % side, row = cell / side;
+    const float x = static_cast<float>(column) * spacing_m - half + draw(rng, -jitter_m, jitter_m);
+    const float y = static_cast<float>(row) * spacing_m - half + draw(rng, -jitter_m, jitter_m);
     if (blocked({x, y})) continue;
     const AgentId id = world.add_agent({x, y}, AgentSettings{});
     world.set_goal(id, {-x, -y});

@@ -400,7 +400,8 @@ TEST(MturkWriter, SyntheticBatchHasRealisticSeededCells) {
     EXPECT_EQ(r.assignment_id.size(), 30u);
     ASSERT_TRUE(r.accept_time_utc_s && r.submit_time_utc_s);
     EXPECT_GE(*r.accept_time_utc_s, MturkBatchOptions{}.creation_time_utc_s + 300);
-    EXPECT_LT(*r.accept_time_utc_s, MturkBatchOptions{}.creation_time_utc_s + 300 + 5 * 86400);
+    EXPECT_LT(*r.accept_time_utc_s,
+              MturkBatchOptions{}.creation_time_utc_s + 300 + std::int64_t{5} * 86400);
     EXPECT_EQ(*r.submit_time_utc_s - *r.accept_time_utc_s, 400 + static_cast<long>(n));
     EXPECT_EQ(r.work_time_s, 400 + static_cast<long>(n));
     for (const char* t : {"AcceptTime", "AutoApprovalTime"}) {

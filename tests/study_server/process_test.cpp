@@ -23,7 +23,8 @@ using test::Json;
 using test::prolific_join;
 using Clock = std::chrono::steady_clock;
 
-struct Reply {
+// The JSON member's copy can throw; a test that fails that way fails loudly, as it should.
+struct Reply {  // NOLINT(bugprone-exception-escape)
   int status = -1;
   Json body;
   double ms = 0;
