@@ -5,22 +5,22 @@
 #include <numeric>
 
 #include "geometry.h"
-#include "hash.h"
 #include "pdm/common/error.h"
+#include "pdm/common/random.h"
 #include "pdm/common/text.h"
 #include "pdm/scenarios/scenario.h"
 
 namespace pdm::scenarios {
 namespace {
 
-using detail::uniform01;
+using pdm::keyed_uniform01;
 
 class Draws {
  public:
   Draws(std::uint64_t seed, std::size_t group) : seed_(seed), group_(group) {}
   /// Uniform in [lo, hi].
   double uniform(std::size_t agent, std::uint64_t draw, double lo, double hi) const {
-    return lo + (hi - lo) * uniform01(seed_, group_, agent, draw);
+    return lo + (hi - lo) * keyed_uniform01(seed_, group_, agent, draw);
   }
   sim::Vec2 jitter(std::size_t agent, float jitter_m) const {
     if (jitter_m <= 0.0F) return {};

@@ -11,8 +11,8 @@
 #include <stdexcept>
 
 #include "geometry.h"
-#include "hash.h"
 #include "pdm/common/error.h"
+#include "pdm/common/random.h"
 #include "pdm/common/text.h"
 #include "pdm/sim/physics.h"
 #include "pdm/sim/world.h"
@@ -265,9 +265,9 @@ class Router {
     if (amplitude <= 0.0F) return {};
     constexpr std::uint64_t kNoiseStream = 0x6E6F697365ULL;  // apart from the groups' streams
     const auto n = static_cast<std::uint64_t>(step);
-    const double length = amplitude * detail::uniform01(s_.crowd_seed, kNoiseStream, i, 2 * n);
+    const double length = amplitude * pdm::keyed_uniform01(s_.crowd_seed, kNoiseStream, i, 2 * n);
     const double angle =
-        2.0 * std::numbers::pi * detail::uniform01(s_.crowd_seed, kNoiseStream, i, 2 * n + 1);
+        2.0 * std::numbers::pi * pdm::keyed_uniform01(s_.crowd_seed, kNoiseStream, i, 2 * n + 1);
     return {static_cast<float>(length * std::cos(angle)),
             static_cast<float>(length * std::sin(angle))};
   }

@@ -35,6 +35,43 @@ constexpr std::uint64_t stream_seed(std::uint64_t seed, std::string_view name) {
   return mix64(seed ^ mix64(h));
 }
 
+/// Uniform in [0, 1) from the top 53 bits of a 64-bit value.
+constexpr double unit_interval(std::uint64_t bits) {
+  return static_cast<double>(bits >> 11) * 0x1.0p-53;
+}
+
+/// Counter-based draw: uniform in [0, 1), a function of its key (seed, stream, index, draw) only,
+/// never of the order in which draws are made; for values that must not depend on the thread
+/// count or the evaluation order (crowd placement, per-agent noise).
+constexpr double keyed_uniform01(std::uint64_t seed, std::uint64_t stream, std::uint64_t index,
+                                 std::uint64_t draw) {
+  return unit_interval(mix64(stream_seed(seed, stream, index) ^ draw));
+}
+
+/// SplitMix64 as a generator: a Weyl counter passed through mix64. Small state (one word) and
+/// cheap to seed per element, for per-pedestrian streams in the runtime.
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  /// The next raw 64-bit output.
+  std::uint64_t next() {
+    const std::uint64_t z = state_;
+    state_ += 0x9e3779b97f4a7c15ULL;
+    return mix64(z);
+  }
+  /// Uniform in [0, 1) with 53 random bits (one output).
+  double uniform01() { return unit_interval(next()); }
+  /// Standard normal by Box-Muller from u1 in (0, 1] and u2 in [0, 1) (two outputs).
+  double normal() {
+    const double u1 = 1.0 - uniform01();
+    const double u2 = uniform01();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.14159265358979323846 * u2);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
 /// mt19937_64 with the draws pdmkit needs. Each call consumes a documented number of engine
 /// outputs, so a sequence of calls is reproducible bit for bit.
 class Rng {
@@ -44,7 +81,7 @@ class Rng {
   /// The next raw 64-bit output.
   std::uint64_t next() { return engine_(); }
   /// Uniform in [0, 1) with 53 random bits (one output).
-  double uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform01() { return unit_interval(next()); }
   /// Uniform in (0, 1): the midpoints of the 2^53 cells (one output).
   double open_uniform01() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }
   /// Uniform integer in [0, n), n > 0, without modulo bias (rejection; usually one output).
