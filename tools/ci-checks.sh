@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The checks CI runs after tools/test.sh (the release build with PDM_WERROR=ON and every test):
 #   1. format     tools/check-format.sh (clang-format 14 against .clang-format)
-#   2. tidy       tools/clang-tidy.sh over the sources changed since $PDM_TIDY_BASE (default
-#                 HEAD~1: what the last commit or merge brought; PDM_TIDY_BASE=all checks all)
+#   2. tidy       tools/clang-tidy.sh over the sources changed since $PDM_TIDY_BASE (default: the
+#                 commit in tools/clang-tidy.clean, where `tools/clang-tidy.sh --all` last found
+#                 the whole tree clean; the whole tree takes ~9 min on 2 cores, too long for
+#                 every CI run). PDM_TIDY_BASE=all checks all; so does a base not in the history.
 #   3. fuzz       preset fuzz (clang-14), every target for $PDM_FUZZ_SECONDS s (default 30) over
 #                 its seed corpus (tools/fuzz.sh)
 #   4. sanitize   preset debug (ASan + UBSan): the fast test binaries ($PDM_SANITIZER_TESTS),
@@ -17,7 +19,7 @@ cd "$(dirname "$0")/.."
 steps=("$@")
 [ ${#steps[@]} -eq 0 ] && steps=(format tidy fuzz sanitize)
 fuzz_seconds=${PDM_FUZZ_SECONDS:-30}
-tidy_base=${PDM_TIDY_BASE:-HEAD~1}
+tidy_base=${PDM_TIDY_BASE:-$(cat tools/clang-tidy.clean)}
 sanitizer_tests=${PDM_SANITIZER_TESTS:-common_tests scenarios_tests regression_tests study_tests}
 sanitizer_exclude=${PDM_SANITIZER_EXCLUDE:-^(regression/(Calibration|Recovery|RaterModels[A-Za-z]*|StudyPower)|scenarios/PdmSimulate)\.}
 

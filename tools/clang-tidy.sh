@@ -4,8 +4,9 @@
 # check. Also the CMake target `clang-tidy` (all files).
 # Usage: tools/clang-tidy.sh [--build-dir DIR] [--changed BASE | --all] [--jobs N]
 #   --build-dir DIR  build tree with compile_commands.json (default build/release)
-#   --changed BASE   only the sources that differ from git revision BASE (CI: the last commit's
-#                    parent, so a merge is checked file by file without re-checking the tree)
+#   --changed BASE   only the sources that differ from git revision BASE, and the sources that
+#                    include a header that differs (CI: BASE is the commit recorded in
+#                    tools/clang-tidy.clean, where the whole tree was last checked clean)
 #   --all            every source in the compilation database (default)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -42,8 +43,15 @@ for entry in json.load(open(db)):
 PY
 )
 if [ -n "$base" ]; then
-  mapfile -t changed < <(git diff --name-only "$base" -- '*.cpp' '*.cc' | sort -u)
-  mapfile -t sources < <(comm -12 <(printf '%s\n' "${sources[@]}" | sort) <(printf '%s\n' "${changed[@]}" | sort))
+  # The changed sources, plus every source that includes a changed header (by file name).
+  mapfile -t changed < <(git diff --name-only "$base" -- '*.cpp' '*.cc' '*.h' '*.hpp' | sort -u)
+  mapfile -t headers < <(printf '%s\n' "${changed[@]}" | grep -E '\.(h|hpp)$' || true)
+  if [ ${#headers[@]} -gt 0 ]; then
+    pattern=$(printf '%s\n' "${headers[@]}" | xargs -n1 basename | sed 's/\./\\./g' | paste -sd'|')
+    mapfile -t -O "${#changed[@]}" changed < <(printf '%s\n' "${sources[@]}" |
+      xargs grep -lE "#include [<\"]([^>\"]*/)?($pattern)[>\"]" 2>/dev/null || true)
+  fi
+  mapfile -t sources < <(comm -12 <(printf '%s\n' "${sources[@]}" | sort) <(printf '%s\n' "${changed[@]}" | sort -u))
 fi
 if [ ${#sources[@]} -eq 0 ]; then
   echo "clang-tidy: no sources to check"
