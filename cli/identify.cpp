@@ -64,9 +64,6 @@ void register_identify(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--members", o->run.estimator.kinematic_members, "EAKF members per pedestrian")
       ->capture_default_str();
-  cmd->add_option("--particles", o->run.estimator.parameter_particles,
-                  "interaction-parameter particles per pedestrian")
-      ->capture_default_str();
   cmd->add_flag("--orca-kinematics", o->run.estimator.orca_kinematics,
                 "EAKF members also move with ORCA among neighbours (worse speed estimates)");
   cmd->add_flag("-q,--quiet", o->quiet, "no progress output");

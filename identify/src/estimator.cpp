@@ -14,15 +14,15 @@ namespace pdm::identify {
 namespace detail {
 namespace {
 
-std::uint64_t stream_seed(std::uint64_t seed, std::int64_t id) {
-  Rng mix(seed ^ (static_cast<std::uint64_t>(id) * 0xD1B54A32D192ED03ULL));
+std::uint64_t pedestrian_seed(std::uint64_t seed, std::int64_t id) {
+  SplitMix64 mix(seed ^ (static_cast<std::uint64_t>(id) * 0xD1B54A32D192ED03ULL));
   mix.next();
   return mix.next();
 }
 
 void validate(const EstimatorSettings& settings) {
-  if (settings.kinematic_members < 4 || settings.parameter_particles < 4)
-    throw InputError("ensemble: expected at least 4 kinematic members and 4 parameter particles");
+  if (settings.kinematic_members < 4)
+    throw InputError("ensemble: expected at least 4 kinematic members");
   if (!(settings.measurement_noise_m > 0))
     throw InputError("measurement noise: expected a value > 0 m");
   if (!(settings.window_s > 0)) throw InputError("window: expected a value > 0 s");
@@ -53,21 +53,24 @@ void validate(const EstimatorSettings& settings) {
 
 }  // namespace
 
-double Rng::normal() {
-  // Box-Muller; u1 in (0, 1].
-  const double u1 = 1.0 - uniform();
-  const double u2 = uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
-}
-
 DominanceForm::DominanceForm(const regression::Model& model) {
-  c0 = model.coefficients.intercept;
+  // The model's own prediction, read as a linear form in parameter units: the slope per unit of
+  // each parameter around the study box's centre and the value there (exact for the linear
+  // models; the tangent of an ordinal model's implied dominance).
+  MotionParameters centre{};
   for (std::size_t k = 0; k < kP; ++k) {
-    const double hr = model.half_ranges[k];
-    c[k] = static_cast<float>(model.coefficients.d[k] / hr);
-    c0 -= model.coefficients.d[k] * model.defaults[k] / hr;
     lo[k] = static_cast<float>(kMotionParameters[k].min);
     hi[k] = static_cast<float>(kMotionParameters[k].max);
+    centre[k] = 0.5 * (kMotionParameters[k].min + kMotionParameters[k].max);
+  }
+  const double at_centre = model.predict(centre);
+  c0 = at_centre;
+  for (std::size_t k = 0; k < kP; ++k) {
+    MotionParameters step = centre;
+    step[k] += 1.0;
+    const double slope = model.predict(step) - at_centre;
+    c[k] = static_cast<float>(slope);
+    c0 -= slope * centre[k];
   }
 }
 
@@ -195,7 +198,7 @@ Filter FilterEngine::start(std::int64_t id, const Sighting& seen) const {
   f.frames_seen = 1;
   f.x.assign(mk_ * kKin, 0.0);
   f.log_lik.assign(grid_.cells, 0.0);
-  f.rng = Rng(stream_seed(s_.seed, id));
+  f.rng = SplitMix64(pedestrian_seed(s_.seed, id));
   // Latin-hypercube draws of the preferred-speed prior: one stratum per member, shuffled,
   // jittered inside the stratum.
   std::vector<std::size_t> order(mk_);
@@ -204,7 +207,7 @@ Filter FilterEngine::start(std::int64_t id, const Sighting& seen) const {
     std::swap(order[i], order[static_cast<std::size_t>(f.rng.next() % (i + 1))]);
   for (std::size_t i = 0; i < mk_; ++i) {
     const double q =
-        (static_cast<double>(order[i]) + 0.05 + 0.9 * f.rng.uniform()) / static_cast<double>(mk_);
+        (static_cast<double>(order[i]) + 0.05 + 0.9 * f.rng.uniform01()) / static_cast<double>(mk_);
     kin(f, i)[kSpeed] = s_.prior.min[4] + (s_.prior.max[4] - s_.prior.min[4]) * q;
     kin(f, i)[kPx] = seen.x_m;
     kin(f, i)[kPy] = seen.y_m;
@@ -426,22 +429,19 @@ void FilterEngine::step(Filter& f, const Sighting& seen, const Snapshot& snap,
   f.last_time_s = seen.time_s;
 }
 
-void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
-  const double dt = seen.time_s - f.last_time_s;
-  // The EAKF's mean state and preferred velocity: the starting point of every grid prediction.
-  double mean_px = 0, mean_py = 0, mean_vx = 0, mean_vy = 0, mean_dir = 0, mean_speed = 0;
+FilterEngine::MeanState FilterEngine::mean_state(const Filter& f) const {
+  MeanState m;
   for (std::size_t i = 0; i < mk_; ++i) {
     const double* x = kin(f, i);
-    mean_px += x[kPx], mean_py += x[kPy], mean_vx += x[kVx], mean_vy += x[kVy];
-    mean_dir += x[kDir], mean_speed += x[kSpeed];
+    m.px += x[kPx], m.py += x[kPy], m.vx += x[kVx], m.vy += x[kVy];
+    m.dir += x[kDir], m.speed += x[kSpeed];
   }
   const double nk = static_cast<double>(mk_);
-  mean_px /= nk, mean_py /= nk, mean_vx /= nk, mean_vy /= nk, mean_dir /= nk, mean_speed /= nk;
-  const double scale = std::sqrt(dt / 0.4);  // noise levels are given per 0.4 s
-  const sim::Vec2 pref_bar{static_cast<float>(mean_speed * std::cos(mean_dir)),
-                           static_cast<float>(mean_speed * std::sin(mean_dir))};
-  const bool interacted = predict_grid(f, {float(mean_px), float(mean_py)},
-                                       {float(mean_vx), float(mean_vy)}, pref_bar, dt);
+  m.px /= nk, m.py /= nk, m.vx /= nk, m.vy /= nk, m.dir /= nk, m.speed /= nk;
+  return m;
+}
+
+void FilterEngine::move_members(Filter& f, double dt, double scale) const {
   // EAKF members walk at their preferred velocity (default): the walking speed then identifies
   // the preferred speed, and ORCA with uncertain interaction parameters does not pull it around;
   // the grid carries the interactions. With orca_kinematics the members move with ORCA among the
@@ -478,6 +478,32 @@ void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
     x[kVy] = v.y + s_.velocity_noise_mps * scale * f.rng.normal();
     x[kDir] += s_.direction_noise_rad * scale * f.rng.normal();
   }
+}
+
+double FilterEngine::predictive_position_variance(const Filter& f) const {
+  // Predictive position variance of the EAKF (per axis), for the grid likelihood.
+  const double nk = static_cast<double>(mk_);
+  double var = 0, px = 0, py = 0;
+  for (std::size_t i = 0; i < mk_; ++i)
+    px += kin(f, i)[kPx], py += kin(f, i)[kPy];
+  px /= nk, py /= nk;
+  for (std::size_t i = 0; i < mk_; ++i)
+    var += std::pow(kin(f, i)[kPx] - px, 2) + std::pow(kin(f, i)[kPy] - py, 2);
+  var /= 2 * (nk - 1);
+  return var;
+}
+
+void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
+  const double dt = seen.time_s - f.last_time_s;
+  const double scale = std::sqrt(dt / 0.4);  // noise levels are given per 0.4 s
+  // Predict: every grid cell from the EAKF's mean state and preferred velocity, then the members.
+  const MeanState m = mean_state(f);
+  const sim::Vec2 pref_bar{static_cast<float>(m.speed * std::cos(m.dir)),
+                           static_cast<float>(m.speed * std::sin(m.dir))};
+  const bool interacted =
+      predict_grid(f, {float(m.px), float(m.py)}, {float(m.vx), float(m.vy)}, pref_bar, dt);
+  move_members(f, dt, scale);
+  // Update: standing, or walking (grid evidence, then the kinematics).
   if (s_.standing_mode && standing_step(f, seen, dt, scale)) {
     // A pedestrian standing (arrived at a goal, waiting): the walker model does not apply, so
     // the step says nothing about the preferred speed or direction, nor about the interaction
@@ -489,14 +515,7 @@ void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
     relax_speed(f, dt);
     return;
   }
-  // Predictive position variance of the EAKF (per axis), for the grid likelihood.
-  double var = 0, px = 0, py = 0;
-  for (std::size_t i = 0; i < mk_; ++i)
-    px += kin(f, i)[kPx], py += kin(f, i)[kPy];
-  px /= nk, py /= nk;
-  for (std::size_t i = 0; i < mk_; ++i)
-    var += std::pow(kin(f, i)[kPx] - px, 2) + std::pow(kin(f, i)[kPy] - py, 2);
-  var /= 2 * (nk - 1);
+  const double var = predictive_position_variance(f);
   if (interacted) ++f.informative[2], ++f.informative[3];
   update_grid(f, interacted ? &seen : nullptr, dt, var);
   // Held back by neighbours, the walking velocity says little about the preferred one: the
@@ -698,13 +717,18 @@ double radical_inverse(std::size_t i, std::size_t b) {
 
 }  // namespace
 
-PedestrianEstimate FilterEngine::summarise(const Filter& f) const {
-  PedestrianEstimate e;
-  e.id = f.id;
-  e.frames_seen = f.frames_seen;
-  e.first_time_s = f.first_time_s;
-  e.last_time_s = f.last_time_s;
-  e.mean_speed_mps = f.path_time_s > 0 ? f.path_m / f.path_time_s : 0;
+FilterEngine::SpeedMoments FilterEngine::speed_moments(const Filter& f) const {
+  const double n = static_cast<double>(mk_);
+  SpeedMoments m;
+  for (std::size_t i = 0; i < mk_; ++i)
+    m.mean += kin(f, i)[kSpeed] / n;
+  for (std::size_t i = 0; i < mk_; ++i)
+    m.var += std::pow(kin(f, i)[kSpeed] - m.mean, 2) / (n - 1);
+  return m;
+}
+
+void FilterEngine::summarise_parameters(const Filter& f, const SpeedMoments& speed,
+                                        PedestrianEstimate& e) const {
   const auto& ax = grid_.axes;
   std::array<std::vector<double>, kTheta> marginal;
   for (std::size_t k = 0; k < kTheta; ++k)
@@ -717,12 +741,7 @@ PedestrianEstimate FilterEngine::summarise(const Filter& f) const {
           marginal[0][i] += f.post[c], marginal[1][j] += f.post[c];
           marginal[2][a] += f.post[c], marginal[3][b] += f.post[c];
         }
-  const double n = static_cast<double>(mk_);
-  double speed_mean = 0, speed_var = 0;
-  for (std::size_t i = 0; i < mk_; ++i)
-    speed_mean += kin(f, i)[kSpeed] / n;
-  for (std::size_t i = 0; i < mk_; ++i)
-    speed_var += std::pow(kin(f, i)[kSpeed] - speed_mean, 2) / (n - 1);
+  const double speed_mean = speed.mean, speed_var = speed.var;
   for (std::size_t k = 0; k < kP; ++k) {
     ParameterEstimate& pe = e.parameters[k];
     if (k < kTheta) {
@@ -749,6 +768,12 @@ PedestrianEstimate FilterEngine::summarise(const Filter& f) const {
       pe.identifiability = Identifiability::weak;
     pe.outside_study_box = pe.mean < kMotionParameters[k].min || pe.mean > kMotionParameters[k].max;
   }
+}
+
+void FilterEngine::sample_dominance(const Filter& f, const SpeedMoments& speed,
+                                    PedestrianEstimate& e) const {
+  const auto& ax = grid_.axes;
+  const double speed_mean = speed.mean, speed_var = speed.var;
   // Dominance: deterministic samples of the posterior. Cells by systematic sampling of the
   // grid posterior, a low-discrepancy point inside each cell (uniform prior there), the speed
   // from a Gaussian with the members' mean and sd (its quantiles through the same points).
@@ -791,6 +816,18 @@ PedestrianEstimate FilterEngine::summarise(const Filter& f) const {
   e.dominance_sd = std::sqrt(sq);
   e.dominance_low = d[static_cast<std::size_t>(0.05 * kSamples)];
   e.dominance_high = d[static_cast<std::size_t>(0.95 * kSamples) - 1];
+}
+
+PedestrianEstimate FilterEngine::summarise(const Filter& f) const {
+  PedestrianEstimate e;
+  e.id = f.id;
+  e.frames_seen = f.frames_seen;
+  e.first_time_s = f.first_time_s;
+  e.last_time_s = f.last_time_s;
+  e.mean_speed_mps = f.path_time_s > 0 ? f.path_m / f.path_time_s : 0;
+  const SpeedMoments speed = speed_moments(f);
+  summarise_parameters(f, speed, e);
+  sample_dominance(f, speed, e);
   return e;
 }
 

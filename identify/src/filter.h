@@ -22,23 +22,7 @@ inline constexpr std::size_t kTheta = 4;
 inline constexpr std::size_t kMaxCandidates = 40;  // the support's largest max_neighbors
 inline constexpr std::size_t kSpeedHistory = 16;   // walking steps remembered (>= 1.5 s at 0.1 s)
 
-// SplitMix64: a counter-style generator (pdm::mix64 is its output function); draws are built
-// from raw 64-bit integers.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    const std::uint64_t z = state_;
-    state_ += 0x9E3779B97F4A7C15ULL;
-    return mix64(z);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double normal();
-
- private:
-  std::uint64_t state_;
-};
-
+/// The pedestrians observed at one kept frame (sorted by id), as the neighbours of the next one.
 /// The pedestrians observed at one kept frame (sorted by id), as the neighbours of the next one.
 struct Snapshot {
   std::vector<double> xs, ys;
@@ -62,7 +46,7 @@ struct Filter {
   double grid_dominance_mean = 0;  // moments of sum_k c_k P_k over the grid posterior
   double grid_dominance_var = 0;
   double p_interacting = 0;  // posterior probability that neighbours change the velocity now
-  Rng rng{0};
+  SplitMix64 rng{0};         // the pedestrian's own stream (pedestrian_seed)
   std::array<int, kP> informative{};
   std::uint64_t orca_evaluations = 0;
   double last_x = 0, last_y = 0, last_time_s = 0;  // the last observation used
@@ -105,7 +89,8 @@ struct InteractionGrid {
   }
 };
 
-// Linear form of the model on study-box-clamped parameters: d = c0 + sum c_k P_k, then [0, 1].
+// The model (regression::Model::predict) as a linear form on study-box-clamped parameters:
+// d = c0 + sum c_k P_k, then [0, 1]; for the per-frame moments over the grid posterior.
 struct DominanceForm {
   double c0 = 0;
   std::array<float, kP> c{};
@@ -159,6 +144,15 @@ class FilterEngine {
   sim::Vec2 integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2 position,
                       sim::Vec2 velocity, sim::Vec2 pref, double dt_s, std::size_t within,
                       sim::Vec2* end_velocity, bool* interacted, float* deviation = nullptr) const;
+  struct MeanState {
+    double px = 0, py = 0, vx = 0, vy = 0, dir = 0, speed = 0;  // the members' means
+  };
+  MeanState mean_state(const Filter& f) const;
+  // The members' motion model over dt (walk at the preferred velocity, or ORCA with
+  // orca_kinematics) plus process noise; keeps their previous positions in f.prev.
+  void move_members(Filter& f, double dt, double scale) const;
+  // The members' predicted position variance per axis.
+  double predictive_position_variance(const Filter& f) const;
   void predict_and_update(Filter& f, const Sighting& seen) const;
   /// `speed_information` in [0, 1]: how much the step may inform the preferred speed and
   /// direction (0 standing; 1 - p_interacting walking).
@@ -167,6 +161,16 @@ class FilterEngine {
   void remember_speed(Filter& f, double time_s) const;
   void restore_speed_before_stop(Filter& f, double time_s) const;
   void relax_speed(Filter& f, double dt_s) const;
+
+  struct SpeedMoments {
+    double mean = 0, var = 0;  // over the members (sample variance)
+  };
+  SpeedMoments speed_moments(const Filter& f) const;
+  // Per-parameter mean, sd, 5 %/95 % quantiles and evidence flags.
+  void summarise_parameters(const Filter& f, const SpeedMoments& speed,
+                            PedestrianEstimate& e) const;
+  // Dominance mean, sd and quantiles from deterministic posterior samples.
+  void sample_dominance(const Filter& f, const SpeedMoments& speed, PedestrianEstimate& e) const;
 
   regression::Model model_;
   EstimatorSettings s_;

@@ -31,7 +31,6 @@ std::string identify_provenance(const std::string& source_name, std::string_view
        << "# source=" << source_name << " sha256=" << sha256_hex(source_text)
        << " model=" << model_name << " seed=" << s.seed
        << " kinematic_members=" << s.kinematic_members
-       << " parameter_particles=" << s.parameter_particles
        << " measurement_noise_m=" << format_double(s.measurement_noise_m)
        << " window_s=" << format_double(s.window_s) << '\n';
   return prov.str();

@@ -64,7 +64,6 @@ void bind_settings(py::module_& m) {
       .def_readwrite("seed", &EstimatorSettings::seed)
       .def_readwrite("threads", &EstimatorSettings::threads)
       .def_readwrite("kinematic_members", &EstimatorSettings::kinematic_members)
-      .def_readwrite("parameter_particles", &EstimatorSettings::parameter_particles)
       .def_readwrite("measurement_noise_m", &EstimatorSettings::measurement_noise_m)
       .def_readwrite("window_s", &EstimatorSettings::window_s);
   py::class_<PedestrianEstimate>(m, "PedestrianEstimate")

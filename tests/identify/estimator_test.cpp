@@ -144,7 +144,7 @@ TEST(Estimator, DominanceUsesStudyBoxClampedValues) {
 TEST(Estimator, RejectsInvalidSettings) {
   const auto crowd = simulate_synthetic_crowd({});
   EstimatorSettings bad;
-  bad.parameter_particles = 2;
+  bad.kinematic_members = 2;
   EXPECT_THROW(identify_tracks(crowd.tracks, regression::paper_model(), bad), InputError);
   bad = {};
   bad.measurement_noise_m = 0;

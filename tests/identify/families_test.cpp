@@ -270,7 +270,13 @@ std::array<Tally, 2> run_family(SceneFamily family, std::uint64_t seed) {
     crowds[n] = simulate_synthetic_crowd(cs);
   }
   const auto model = regression::paper_model();
-  const auto oracle = oracle_dominance(cs, crowds, model);
+  std::array<std::vector<double>, 2> oracle;
+  if (std::getenv("PDM_IDENTIFY_NO_ORACLE")) {
+    for (auto& o : oracle)
+      o.assign(static_cast<std::size_t>(cs.agents), std::nan(""));
+  } else {
+    oracle = oracle_dominance(cs, crowds, model);
+  }
   std::array<Tally, 2> out;
   for (std::size_t n = 0; n < 2; ++n)
     out[n] = score(crowds[n], oracle[n], kNoise[n], seed, model);

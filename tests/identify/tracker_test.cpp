@@ -162,7 +162,7 @@ TEST(Tracker, HostileCallsGiveInputErrorAndKeepTheState) {
   EXPECT_FALSE(tracker.knows(3));
   EXPECT_THROW(Tracker(model, {}, TrackerOptions{nan}), InputError);
   EstimatorSettings bad;
-  bad.parameter_particles = 1;
+  bad.kinematic_members = 2;
   EXPECT_THROW(Tracker(model, bad), InputError);
   // The rejected calls changed nothing.
   const std::vector<Observation> next = {{1, 1.0, 0.0}, {2, 4.0, 0.0}, {3, 9.0, 9.0}};

@@ -51,9 +51,6 @@ struct ParameterPrior {
 
 struct EstimatorSettings {
   int kinematic_members = 12;  ///< EAKF members per pedestrian
-  /// Not used by the grid posterior (kept for callers that set it, e.g. `pdm identify
-  /// --particles`; the grid sizes below replace it). Must be >= 4.
-  int parameter_particles = 20;
   /// Cells of the deterministic interaction-parameter grid per axis (equal prior mass each;
   /// max neighbours uses fixed integer ranges 1, 2, 3-4, 5-7, 8-12, 13-20, 21-30, 31-40).
   int neighbour_distance_cells = 5;
