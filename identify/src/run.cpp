@@ -83,30 +83,28 @@ std::string timing_csv(const IdentifyTiming& timing, const std::string& scenario
   return out.str();
 }
 
-IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
-  ensure_writable_directory(options.out_dir);
-  const std::string text = read_file(options.input);
-  const TrackSet parsed = parse_tracks(text, options.input.string(), options.import);
-  const regression::Model model = regression::load_model(options.model);
-  IdentifyRunReport report;
-  {
-    // Progress is this call's own: other calls and the process-wide quiet flag are untouched.
-    std::optional<Progress> progress;
-    if (options.progress) {
-      progress.emplace("identify", static_cast<long>(parsed.frames.size()));
-      progress->set_unit_name("frames");
-    }
-    // The Tracker thins denser input to kAnnotationStepS, the step the filter is tuned for.
-    report.result =
-        identify_tracks(parsed, model, options.estimator, progress ? &*progress : nullptr);
-    if (progress) progress->finish();
+namespace {
+
+IdentifyResult estimate_with_progress(const TrackSet& parsed, const regression::Model& model,
+                                      const IdentifyRunOptions& options) {
+  // Progress is this call's own: other calls and the process-wide quiet flag are untouched.
+  std::optional<Progress> progress;
+  if (options.progress) {
+    progress.emplace("identify", static_cast<long>(parsed.frames.size()));
+    progress->set_unit_name("frames");
   }
-  report.tracks = report.result.pedestrians.size();
-  report.frames = report.result.timing.frames;
-  const bool thinned = report.frames < parsed.frames.size();
-  const auto& s = options.estimator;
+  // The Tracker thins denser input to kAnnotationStepS, the step the filter is tuned for.
+  IdentifyResult result =
+      identify_tracks(parsed, model, options.estimator, progress ? &*progress : nullptr);
+  if (progress) progress->finish();
+  return result;
+}
+
+void write_outputs(const IdentifyRunOptions& options, const std::string& text,
+                   const TrackSet& parsed, const regression::Model& model,
+                   IdentifyRunReport& report) {
   const std::string provenance =
-      identify_provenance(options.input.filename().string(), text, model.name, s);
+      identify_provenance(options.input.filename().string(), text, model.name, options.estimator);
   auto write = [&](const std::string& name, const std::string& content) {
     const auto path = options.out_dir / name;
     write_file_atomic(path, content);
@@ -116,7 +114,30 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
   write("frames.csv", frames_csv(report.result, parsed, provenance));
   if (options.draw_tracks) write("tracks.png", options.draw_tracks(report.result, parsed));
   write("timing.csv", timing_csv(report.result.timing, options.input.filename().string()));
+}
 
+// One table row: preferred speed, horizon and radius as mean±sd with the evidence mark, then d.
+std::string pedestrian_line(const PedestrianEstimate& e) {
+  auto param = [&](std::size_t k, int decimals) {
+    const auto& p = e.parameters[k];
+    std::string t = format_fixed(p.mean, decimals) + "±" + format_fixed(p.sd, decimals);
+    t += p.identifiability == Identifiability::identified ? "  "
+         : p.identifiability == Identifiability::weak     ? " ~"
+                                                          : " -";
+    return t;
+  };
+  char line[200];
+  std::snprintf(line, sizeof line, "%5lld %6zu  %-16s  %-16s  %-14s %.2f [%.2f, %.2f]\n",
+                static_cast<long long>(e.id), e.frames_seen, param(4, 2).c_str(),
+                param(2, 1).c_str(), param(3, 2).c_str(), e.dominance, e.dominance_low,
+                e.dominance_high);
+  return line;
+}
+
+std::string run_summary(const IdentifyRunOptions& options, const std::string& text,
+                        const TrackSet& parsed, const regression::Model& model,
+                        const IdentifyRunReport& report) {
+  const bool thinned = report.frames < parsed.frames.size();
   std::ostringstream out;
   std::size_t counts[3] = {0, 0, 0};
   for (const auto& e : report.result.pedestrians)
@@ -126,7 +147,7 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
                                ? detect_track_format(text, options.input.string())
                                : options.import.format)
       << " input, dt " << format_fixed(thinned ? kAnnotationStepS : parsed.nominal_dt_s, 3)
-      << " s), model " << model.name << ", seed " << s.seed << "\n";
+      << " s), model " << model.name << ", seed " << options.estimator.seed << "\n";
   if (thinned)
     out << "  input thinned from " << parsed.frames.size() << " frames (dt "
         << format_fixed(parsed.nominal_dt_s, 3) << " s) to one frame per "
@@ -139,20 +160,7 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
       out << "  ... (" << report.result.pedestrians.size() - 12 << " more in pedestrians.csv)\n";
       break;
     }
-    auto param = [&](std::size_t k, int decimals) {
-      const auto& p = e.parameters[k];
-      std::string t = format_fixed(p.mean, decimals) + "±" + format_fixed(p.sd, decimals);
-      t += p.identifiability == Identifiability::identified ? "  "
-           : p.identifiability == Identifiability::weak     ? " ~"
-                                                            : " -";
-      return t;
-    };
-    char line[200];
-    std::snprintf(line, sizeof line, "%5lld %6zu  %-16s  %-16s  %-14s %.2f [%.2f, %.2f]\n",
-                  static_cast<long long>(e.id), e.frames_seen, param(4, 2).c_str(),
-                  param(2, 1).c_str(), param(3, 2).c_str(), e.dominance, e.dominance_low,
-                  e.dominance_high);
-    out << line;
+    out << pedestrian_line(e);
   }
   out << "  (~ weak evidence, - no evidence: posterior is the prior)\n";
   out << "  planning horizon identified for " << counts[2] << ", weak " << counts[1] << ", none "
@@ -168,7 +176,23 @@ IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
   for (std::size_t i = 0; i < report.files.size(); ++i)
     out << (i > 0 ? ", " : "") << report.files[i].filename().string();
   out << "}\n";
-  report.summary = out.str();
+  return out.str();
+}
+
+}  // namespace
+
+IdentifyRunReport run_identify(const IdentifyRunOptions& options) {
+  // Read -> estimate -> write -> summarise.
+  ensure_writable_directory(options.out_dir);
+  const std::string text = read_file(options.input);
+  const TrackSet parsed = parse_tracks(text, options.input.string(), options.import);
+  const regression::Model model = regression::load_model(options.model);
+  IdentifyRunReport report;
+  report.result = estimate_with_progress(parsed, model, options);
+  report.tracks = report.result.pedestrians.size();
+  report.frames = report.result.timing.frames;
+  write_outputs(options, text, parsed, model, report);
+  report.summary = run_summary(options, text, parsed, model, report);
   return report;
 }
 

@@ -308,15 +308,10 @@ void check_median_speed(const std::vector<double>& speeds, std::string_view sour
                        " m/s: " + hint + " (or pixels without --homography, or a wrong --fps)");
 }
 
-TrackSet build_tracks(std::vector<RawRow> rows, std::string_view source, TrackFormat format,
-                      LengthUnit unit, const ImportOptions& options) {
-  if (rows.empty()) throw InputError(std::string(source), 0, "", "no trajectory rows found");
-  std::stable_sort(rows.begin(), rows.end(), [](const RawRow& a, const RawRow& b) {
-    return a.id != b.id ? a.id < b.id : a.frame < b.frame;
-  });
-  TrackSet set;
-  set.source = std::string(source);
-  // Drop exact duplicates; a second, different position for the same (id, frame) is an error.
+// Rows sorted by (id, frame); exact duplicates dropped (counted in `set`); a second, different
+// position for the same (id, frame) is an error.
+std::vector<RawRow> drop_duplicates(const std::vector<RawRow>& rows, std::string_view source,
+                                    TrackSet& set) {
   std::vector<RawRow> unique;
   unique.reserve(rows.size());
   for (const auto& row : rows) {
@@ -333,66 +328,73 @@ TrackSet build_tracks(std::vector<RawRow> rows, std::string_view source, TrackFo
     unique.push_back(row);
   }
 
-  // Frame list and time of every frame.
-  std::vector<std::int64_t> frames;
+  return unique;
+}
+
+std::size_t index_of_frame(const std::vector<std::int64_t>& frames, std::int64_t frame) {
+  return static_cast<std::size_t>(std::lower_bound(frames.begin(), frames.end(), frame) -
+                                  frames.begin());
+}
+
+// Times from the rows' own time column: one time per frame, increasing with the frames.
+void times_from_column(const std::vector<RawRow>& unique, std::string_view source, TrackSet& set) {
+  const auto& frames = set.frames;
+  auto frame_index = [&](std::int64_t frame) { return index_of_frame(frames, frame); };
+  // Checked in file order so that the message names the later of two conflicting lines.
+  std::vector<long> time_line(frames.size(), 0);
+  std::vector<const RawRow*> in_file_order;
   for (const auto& row : unique)
-    frames.push_back(row.frame);
-  std::sort(frames.begin(), frames.end());
-  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
-  set.frames = frames;
-  set.times_s.assign(frames.size(), 0.0);
-  auto frame_index = [&](std::int64_t frame) {
-    return static_cast<std::size_t>(std::lower_bound(frames.begin(), frames.end(), frame) -
-                                    frames.begin());
-  };
-  const bool has_time = unique.front().time_s.has_value();
-  if (has_time) {
-    // Checked in file order so that the message names the later of two conflicting lines.
-    std::vector<long> time_line(frames.size(), 0);
-    std::vector<const RawRow*> in_file_order;
-    for (const auto& row : unique)
-      in_file_order.push_back(&row);
-    std::sort(in_file_order.begin(), in_file_order.end(),
-              [](const RawRow* a, const RawRow* b) { return a->line < b->line; });
-    for (const RawRow* row : in_file_order) {
-      const std::size_t f = frame_index(row->frame);
-      if (time_line[f] == 0) {
-        set.times_s[f] = *row->time_s;
-        time_line[f] = row->line;
-      } else if (std::fabs(set.times_s[f] - *row->time_s) > 1e-6) {
-        throw InputError(std::string(source), row->line, "time",
-                         "frame " + std::to_string(row->frame) + " has time " +
-                             format_double(*row->time_s) + " here but " +
-                             format_double(set.times_s[f]) + " at line " +
-                             std::to_string(time_line[f]));
-      }
-    }
-    for (std::size_t f = 1; f < frames.size(); ++f)
-      if (!(set.times_s[f] > set.times_s[f - 1]))
-        throw InputError(std::string(source), time_line[f], "time",
-                         "frame " + std::to_string(frames[f]) + " is not later than frame " +
-                             std::to_string(frames[f - 1]) + " (times must increase with frames)");
-  } else {
-    const double fps = options.fps.value_or(format == TrackFormat::eth ? 15.0 : 0.0);
-    if (fps > 0) {
-      for (std::size_t f = 0; f < frames.size(); ++f)
-        set.times_s[f] = static_cast<double>(frames[f]) / fps;
-    } else {
-      // The annotation step in frame numbers: the GCD of frame increments within tracks.
-      std::int64_t step = 0;
-      for (std::size_t r = 1; r < unique.size(); ++r)
-        if (unique[r].id == unique[r - 1].id)
-          step = std::gcd(step, unique[r].frame - unique[r - 1].frame);
-      if (step == 0) step = 1;
-      if (!(options.dt_s > 0)) throw InputError("--dt: expected a time step > 0 s");
-      for (std::size_t f = 0; f < frames.size(); ++f)
-        set.times_s[f] = static_cast<double>(frames[f] - frames.front()) /
-                         static_cast<double>(step) * options.dt_s;
+    in_file_order.push_back(&row);
+  std::sort(in_file_order.begin(), in_file_order.end(),
+            [](const RawRow* a, const RawRow* b) { return a->line < b->line; });
+  for (const RawRow* row : in_file_order) {
+    const std::size_t f = frame_index(row->frame);
+    if (time_line[f] == 0) {
+      set.times_s[f] = *row->time_s;
+      time_line[f] = row->line;
+    } else if (std::fabs(set.times_s[f] - *row->time_s) > 1e-6) {
+      throw InputError(std::string(source), row->line, "time",
+                       "frame " + std::to_string(row->frame) + " has time " +
+                           format_double(*row->time_s) + " here but " +
+                           format_double(set.times_s[f]) + " at line " +
+                           std::to_string(time_line[f]));
     }
   }
+  for (std::size_t f = 1; f < frames.size(); ++f)
+    if (!(set.times_s[f] > set.times_s[f - 1]))
+      throw InputError(std::string(source), time_line[f], "time",
+                       "frame " + std::to_string(frames[f]) + " is not later than frame " +
+                           std::to_string(frames[f - 1]) + " (times must increase with frames)");
+}
 
-  // Tracks, then the plausibility checks on consecutive annotations: the median speed (units,
-  // time base) before single jumps (tracking errors).
+// Times from the frame numbers: frame / fps, or the annotation step (GCD of the increments
+// within tracks) times --dt.
+void times_from_frames(const std::vector<RawRow>& unique, TrackFormat format,
+                       const ImportOptions& options, TrackSet& set) {
+  const auto& frames = set.frames;
+  const double fps = options.fps.value_or(format == TrackFormat::eth ? 15.0 : 0.0);
+  if (fps > 0) {
+    for (std::size_t f = 0; f < frames.size(); ++f)
+      set.times_s[f] = static_cast<double>(frames[f]) / fps;
+  } else {
+    // The annotation step in frame numbers: the GCD of frame increments within tracks.
+    std::int64_t step = 0;
+    for (std::size_t r = 1; r < unique.size(); ++r)
+      if (unique[r].id == unique[r - 1].id)
+        step = std::gcd(step, unique[r].frame - unique[r - 1].frame);
+    if (step == 0) step = 1;
+    if (!(options.dt_s > 0)) throw InputError("--dt: expected a time step > 0 s");
+    for (std::size_t f = 0; f < frames.size(); ++f)
+      set.times_s[f] = static_cast<double>(frames[f] - frames.front()) / static_cast<double>(step) *
+                       options.dt_s;
+  }
+}
+
+// Tracks, then the plausibility checks on consecutive annotations.
+void fill_tracks(const std::vector<RawRow>& unique, std::string_view source, LengthUnit unit,
+                 const ImportOptions& options, TrackSet& set) {
+  auto frame_index = [&](std::int64_t frame) { return index_of_frame(set.frames, frame); };
+  // The median speed (units, time base) is checked before single jumps (tracking errors).
   struct Step {
     double dist_m, dt_s;
     std::size_t row;
@@ -429,6 +431,27 @@ TrackSet build_tracks(std::vector<RawRow> rows, std::string_view source, TrackFo
     }
   const bool dt_usable = std::isfinite(options.dt_s) && options.dt_s > 0;
   set.nominal_dt_s = !increments.empty() ? median(increments) : dt_usable ? options.dt_s : 0.0;
+}
+
+TrackSet build_tracks(std::vector<RawRow> rows, std::string_view source, TrackFormat format,
+                      LengthUnit unit, const ImportOptions& options) {
+  if (rows.empty()) throw InputError(std::string(source), 0, "", "no trajectory rows found");
+  std::stable_sort(rows.begin(), rows.end(), [](const RawRow& a, const RawRow& b) {
+    return a.id != b.id ? a.id < b.id : a.frame < b.frame;
+  });
+  TrackSet set;
+  set.source = std::string(source);
+  const std::vector<RawRow> unique = drop_duplicates(rows, source, set);
+  for (const auto& row : unique)
+    set.frames.push_back(row.frame);
+  std::sort(set.frames.begin(), set.frames.end());
+  set.frames.erase(std::unique(set.frames.begin(), set.frames.end()), set.frames.end());
+  set.times_s.assign(set.frames.size(), 0.0);
+  if (unique.front().time_s.has_value())
+    times_from_column(unique, source, set);
+  else
+    times_from_frames(unique, format, options, set);
+  fill_tracks(unique, source, unit, options, set);
   return set;
 }
 
