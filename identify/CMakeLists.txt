@@ -3,7 +3,7 @@
 # (Its top-view figure, tracks.png, is drawn by results/, which may use cairo.)
 pdm_add_library(identify
   SOURCES src/tracks.cpp src/homography.cpp src/estimator.cpp src/synthetic.cpp src/run.cpp
-    src/tracker.cpp
+    src/tracker.cpp src/oracle.cpp
   PUBLIC_DEPS pdm::common pdm::regression
   PRIVATE_DEPS pdm::sim
   INSTALL)

@@ -13,7 +13,9 @@
 #include <thread>
 #include <vector>
 
+#include "pdm/common/error.h"
 #include "pdm/identify/estimator.h"
+#include "pdm/identify/oracle.h"
 #include "pdm/identify/synthetic.h"
 #include "pdm/sim/orca.h"
 
@@ -70,22 +72,11 @@ double prior_mean_dominance(const regression::Model& model) {
   return sum / n;
 }
 
-// The yardstick "as good as these data allow": for a subset of agents, the brute-force posterior
-// over a grid of the whole study box of the four interaction parameters, given everything but
-// them exactly: the noise-free states of all agents every 0.1 s (the simulator's step), their
-// true radii, the agent's true goal and preferred speed. Each annotation interval is rolled out
-// with ORCA from the agent's true state among the neighbours' true states (four 0.1 s steps),
-// and the Gaussian likelihood (sigma, plus 2 cm for the grid's resolution) of the noisy
-// annotation that the estimator saw scores it.
-// Returns the posterior-mean dominance per oracle agent (NaN for the others).
-struct OracleAxis {
-  std::vector<double> rep, mass;
-};
-
 constexpr std::array<double, 2> kNoise = {0.05, 0.15};
 
-// For both noise levels at once (the roll-outs from the exact states are shared; the crowds differ
-// only in their noise).
+// The yardstick "as good as these data allow" (identify::oracle_dominance) for every fifth agent
+// with >= 3 annotations, at both noise levels at once (the roll-outs from the exact states are
+// shared; the crowds differ only in their noise). NaN for the other agents.
 std::array<std::vector<double>, 2> oracle_dominance(const SyntheticCrowdSettings& noisy_settings,
                                                     const std::array<SyntheticCrowd, 2>& crowds,
                                                     const regression::Model& model) {
@@ -95,102 +86,32 @@ std::array<std::vector<double>, 2> oracle_dominance(const SyntheticCrowdSettings
   cs.record_every = 1;
   if (cs.family == SceneFamily::entering_leaving) cs.family = SceneFamily::four_flows;  // unclipped
   const SyntheticCrowd exact = simulate_synthetic_crowd(cs);
-  const auto& tracks = exact.tracks.tracks;
-  const std::size_t agents = tracks.size();
-  auto position = [&](std::size_t a, std::size_t s) {
-    return sim::Vec2{static_cast<float>(tracks[a].points[s].x_m),
-                     static_cast<float>(tracks[a].points[s].y_m)};
-  };
-  auto velocity = [&](std::size_t a, std::size_t s) {
-    return s == 0 ? sim::Vec2{} : (position(a, s) - position(a, s - 1)) / 0.1F;
-  };
-  auto axis = [](double lo, double hi, int n) {
-    OracleAxis ax;
-    for (int c = 0; c < n; ++c)
-      ax.rep.push_back(lo + (c + 0.5) * (hi - lo) / n), ax.mass.push_back(1.0 / n);
-    return ax;
-  };
-  const OracleAxis nd = axis(3, 30, 3), tau = axis(1, 24, 16), radius = axis(0.3, 2.0, 8);
-  // A cell's representative predicts the track only approximately: 2 cm in quadrature.
-  std::array<double, 2> var{};
-  for (std::size_t n = 0; n < 2; ++n)
-    var[n] = kNoise[n] * kNoise[n] + 0.02 * 0.02;
-  const OracleAxis mn{{1, 3, 8, 26}, {1 / 40.0, 3 / 40.0, 8 / 40.0, 28 / 40.0}};
+  ExactCrowd truth;
+  truth.step_s = cs.sim_dt_s;
+  truth.max_speed_mps = cs.max_speed_mps;
+  for (std::size_t a = 0; a < exact.tracks.tracks.size(); ++a) {
+    auto& states = truth.positions.emplace_back();
+    for (const TrackPoint& p : exact.tracks.tracks[a].points)
+      states.push_back({p.x_m, p.y_m});
+    truth.radius_m.push_back(exact.truth[a][3]);
+  }
   std::array<std::vector<double>, 2> out;
-  out[0].assign(agents, std::nan("")), out[1].assign(agents, std::nan(""));
-  std::vector<sim::OrcaNeighbor> neighbours;
-  const std::size_t steps = tracks[0].points.size();
+  out[0].assign(truth.positions.size(), std::nan(""));
+  out[1].assign(truth.positions.size(), std::nan(""));
   for (std::size_t t = 0; t < noisy.tracks.tracks.size(); ++t) {
-    const Track& track = noisy.tracks.tracks[t];
-    const auto a = static_cast<std::size_t>(track.id);
-    if (a % 5 != 0 || track.points.size() < 3) continue;
-    const auto& truth = noisy.truth[a];
-    const sim::Vec2 goal{static_cast<float>(noisy.goals[a][0]),
-                         static_cast<float>(noisy.goals[a][1])};
-    const float speed = static_cast<float>(truth[4]);
-    const std::size_t cells = nd.rep.size() * mn.rep.size() * tau.rep.size() * radius.rep.size();
-    std::array<std::vector<double>, 2> log_lik{std::vector<double>(cells, 0.0),
-                                               std::vector<double>(cells, 0.0)};
-    for (std::size_t k = 0; k + 1 < track.points.size(); ++k) {
-      const double t0 = noisy.tracks.times_s[track.points[k].frame_index];
-      const double t1 = noisy.tracks.times_s[track.points[k + 1].frame_index];
-      const auto s0 = static_cast<std::size_t>(std::llround(t0 / 0.1));
-      const auto n = static_cast<std::size_t>(std::llround((t1 - t0) / 0.1));
-      if (s0 + n >= steps) break;
-      const TrackPoint& z0 = track.points[k + 1];
-      const TrackPoint& z1 = crowds[1].tracks.tracks[t].points[k + 1];
-      std::size_t c = 0;
-      for (double v_nd : nd.rep)
-        for (double v_mn : mn.rep)
-          for (double v_tau : tau.rep)
-            for (double v_r : radius.rep) {
-              sim::OrcaAgent self;
-              self.settings.neighbor_dist_m = static_cast<float>(v_nd);
-              self.settings.max_neighbors = static_cast<int>(v_mn);
-              self.settings.time_horizon_s = static_cast<float>(v_tau);
-              self.settings.radius_m = static_cast<float>(v_r);
-              self.settings.max_speed_mps = cs.max_speed_mps;
-              sim::Vec2 q = position(a, s0), v = velocity(a, s0);
-              for (std::size_t h = 0; h < n; ++h) {
-                neighbours.clear();
-                for (std::size_t o = 0; o < agents; ++o)
-                  if (o != a)
-                    neighbours.push_back({position(o, s0 + h), velocity(o, s0 + h),
-                                          static_cast<float>(exact.truth[o][3])});
-                sim::Vec2 pref = goal - q;
-                if (sim::abs_sq(pref) > speed * speed) pref = sim::normalize(pref) * speed;
-                self.position = q;
-                self.velocity = v;
-                self.pref_velocity = pref;
-                v = sim::compute_orca_velocity(self, neighbours, 0.1F);
-                q += v * 0.1F;
-              }
-              for (std::size_t n = 0; n < 2; ++n) {
-                const TrackPoint& z = n == 0 ? z0 : z1;
-                const double ex = z.x_m - q.x, ey = z.y_m - q.y;
-                log_lik[n][c] -= (ex * ex + ey * ey) / (2 * var[n]);
-              }
-              ++c;
-            }
-    }
+    const auto a = static_cast<std::size_t>(noisy.tracks.tracks[t].id);
+    if (a % 5 != 0 || noisy.tracks.tracks[t].points.size() < 3) continue;
+    std::array<OracleObservations, 2> seen;
     for (std::size_t n = 0; n < 2; ++n) {
-      double top = -1e300;
-      for (double l : log_lik[n])
-        top = std::max(top, l);
-      double total = 0, mean_d = 0;
-      std::size_t c = 0;
-      for (std::size_t i = 0; i < nd.rep.size(); ++i)
-        for (std::size_t j = 0; j < mn.rep.size(); ++j)
-          for (std::size_t g = 0; g < tau.rep.size(); ++g)
-            for (std::size_t b = 0; b < radius.rep.size(); ++b, ++c) {
-              const double w = nd.mass[i] * mn.mass[j] * tau.mass[g] * radius.mass[b] *
-                               std::exp(log_lik[n][c] - top);
-              total += w;
-              mean_d += w * dominance_of(
-                                model, {nd.rep[i], mn.rep[j], tau.rep[g], radius.rep[b], truth[4]});
-            }
-      out[n][a] = mean_d / total;
+      seen[n].sigma_m = kNoise[n];
+      for (const TrackPoint& p : crowds[n].tracks.tracks[t].points) {
+        seen[n].times_s.push_back(crowds[n].tracks.times_s[p.frame_index]);
+        seen[n].positions.push_back({p.x_m, p.y_m});
+      }
     }
+    const auto d =
+        identify::oracle_dominance(model, truth, a, noisy.goals[a], noisy.truth[a][4], seen);
+    out[0][a] = d[0], out[1][a] = d[1];
   }
   return out;
 }
@@ -205,6 +126,8 @@ Tally score(const SyntheticCrowd& crowd, const std::vector<double>& oracle, doub
   if (const char* v = std::getenv("PDM_T_W")) settings.evidence_weight = std::atof(v);
   if (const char* v = std::getenv("PDM_T_WIN")) settings.window_s = std::atof(v);
   if (const char* v = std::getenv("PDM_T_STEP")) settings.model_step_s = std::atof(v);
+  if (const char* v = std::getenv("PDM_T_DIR")) settings.direction_noise_rad = std::atof(v);
+  if (const char* v = std::getenv("PDM_T_VEL")) settings.velocity_noise_mps = std::atof(v);
   const double prior_d = prior_mean_dominance(model);
   const IdentifyResult result = identify_tracks(crowd.tracks, model, settings);
   const ParameterPrior prior = settings.prior;
@@ -395,6 +318,50 @@ TEST(Families, EnteringLeaving) {
 }
 TEST(Families, StandingGroups) {
   check_family(SceneFamily::standing_groups, "standing groups");
+}
+
+}  // namespace
+}  // namespace pdm::identify
+
+namespace pdm::identify {
+namespace {
+
+// A walker alone: every cell predicts the same free walk, so the oracle's posterior is its prior
+// and the dominance is the prior mean at the true speed (quasi-random integration over the box).
+TEST(Oracle, LoneWalkerKeepsThePriorAndBadInputIsAnInputError) {
+  const auto model = regression::paper_model();
+  ExactCrowd crowd;
+  crowd.positions.resize(1);
+  for (int s = 0; s <= 40; ++s)
+    crowd.positions[0].push_back({1.5 * 0.1 * s, 0.0});
+  crowd.radius_m = {0.5};
+  OracleObservations seen;
+  seen.sigma_m = 0.05;
+  for (int k = 0; k <= 10; ++k)
+    seen.times_s.push_back(0.4 * k), seen.positions.push_back({1.5 * 0.4 * k + 0.03, -0.02});
+  const std::vector<OracleObservations> sets = {seen};
+  const double d = oracle_dominance(model, crowd, 0, {100.0, 0.0}, 1.5, sets).at(0);
+  double sum = 0;
+  const int n = 20000;
+  const ParameterPrior prior = EstimatorSettings{}.prior;
+  for (int i = 0; i < n; ++i) {
+    MotionParameters p{};
+    for (std::size_t k = 0; k < 4; ++k) {
+      static constexpr double kPrimes[] = {2, 3, 5, 7};  // Weyl sequence: independent axes
+      const double u = std::fmod((i + 0.5) * std::sqrt(kPrimes[k]), 1.0);
+      p[k] = prior.min[k] + (prior.max[k] - prior.min[k]) * u;
+    }
+    p[4] = 1.5;
+    sum += dominance_of(model, p);
+  }
+  EXPECT_NEAR(d, sum / n, 0.02);
+  EXPECT_THROW((void)oracle_dominance(model, crowd, 1, {0, 0}, 1.5, sets), InputError);
+  std::vector<OracleObservations> bad = sets;
+  bad[0].sigma_m = 0;
+  EXPECT_THROW((void)oracle_dominance(model, crowd, 0, {0, 0}, 1.5, bad), InputError);
+  bad = {seen, seen};
+  bad[1].times_s.pop_back();
+  EXPECT_THROW((void)oracle_dominance(model, crowd, 0, {0, 0}, 1.5, bad), InputError);
 }
 
 }  // namespace
