@@ -104,7 +104,7 @@ void FilterEngine::build_grid() {
   continuous(3, s_.radius_cells);
   // Max neighbours: integer ranges, finer where one more neighbour changes the most.
   GridAxis& mn = grid_.axes[1];
-  const int first = static_cast<int>(std::lround(s_.prior.min[1]));
+  const int first = static_cast<int>(std::lround(s_.prior.min[kMaxNeighbours]));
   const int last = static_cast<int>(std::lround(s_.prior.max[1]));
   static constexpr int kStarts[] = {1, 2, 3, 5, 8, 13, 21, 31, 41, 61, 1 << 30};
   const double count = last - first + 1;
@@ -137,13 +137,13 @@ double FilterEngine::reflect(std::size_t k, double u) const {
   return std::clamp(u, lo, hi);
 }
 
-sim::AgentSettings FilterEngine::agent_settings(const double* theta) const {
+sim::AgentSettings FilterEngine::agent_settings(const std::array<double, kTheta>& theta) const {
   sim::AgentSettings a;
-  a.neighbor_dist_m = static_cast<float>(theta[0]);
-  a.max_neighbors =
-      std::clamp(static_cast<int>(std::lround(theta[1])), 1, static_cast<int>(kMaxCandidates));
-  a.time_horizon_s = static_cast<float>(theta[2]);
-  a.radius_m = static_cast<float>(theta[3]);
+  a.neighbor_dist_m = static_cast<float>(theta[kNeighbourDistance]);
+  a.max_neighbors = std::clamp(static_cast<int>(std::lround(theta[kMaxNeighbours])), 1,
+                               static_cast<int>(kMaxCandidates));
+  a.time_horizon_s = static_cast<float>(theta[kHorizon]);
+  a.radius_m = static_cast<float>(theta[kRadius]);
   a.max_speed_mps = s_.max_speed_mps;
   return a;
 }
@@ -185,7 +185,7 @@ void FilterEngine::add_to_snapshot(const Filter& f, Snapshot& snap) const {
   } else {
     px = f.last_x, py = f.last_y;
   }
-  r = f.theta_mean[3];
+  r = f.theta_mean[kRadius];
   snap.xs.push_back(px), snap.ys.push_back(py);
   snap.vx.push_back(static_cast<float>(vx)), snap.vy.push_back(static_cast<float>(vy));
   snap.radius.push_back(static_cast<float>(r));
@@ -208,7 +208,8 @@ Filter FilterEngine::start(std::int64_t id, const Sighting& seen) const {
   for (std::size_t i = 0; i < mk_; ++i) {
     const double q =
         (static_cast<double>(order[i]) + 0.05 + 0.9 * f.rng.uniform01()) / static_cast<double>(mk_);
-    kin(f, i)[kSpeed] = s_.prior.min[4] + (s_.prior.max[4] - s_.prior.min[4]) * q;
+    kin(f, i)[kSpeed] = s_.prior.min[kPreferredSpeed] +
+                        (s_.prior.max[kPreferredSpeed] - s_.prior.min[kPreferredSpeed]) * q;
     kin(f, i)[kPx] = seen.x_m;
     kin(f, i)[kPy] = seen.y_m;
   }
@@ -286,8 +287,8 @@ bool FilterEngine::predict_grid(Filter& f, sim::Vec2 position, sim::Vec2 velocit
   for (std::size_t ij = 0; ij < all.size(); ++ij)
     f.set_of_cell[ij] = static_cast<std::size_t>(
         std::lower_bound(f.set_sizes.begin(), f.set_sizes.end(), all[ij]) - f.set_sizes.begin());
-  if (within.front() != within.back()) ++f.informative[0];
-  if (within.back() > static_cast<std::size_t>(ax[1].rep.front())) ++f.informative[1];
+  if (within.front() != within.back()) ++f.informative[kNeighbourDistance];
+  if (within.back() > static_cast<std::size_t>(ax[1].rep.front())) ++f.informative[kMaxNeighbours];
   const std::size_t per_set = ax[2].size() * ax[3].size();
   const std::size_t n = f.set_sizes.size() * per_set;
   f.step_qx.resize(n), f.step_qy.resize(n), f.deviates.resize(n);
@@ -447,7 +448,7 @@ void FilterEngine::move_members(Filter& f, double dt, double scale) const {
   // the grid carries the interactions. With orca_kinematics the members move with ORCA among the
   // neighbours (posterior-mean settings) when the grid says that neighbours matter now.
   bool unused = false;
-  const sim::AgentSettings a_bar = agent_settings(f.theta_mean.data());
+  const sim::AgentSettings a_bar = agent_settings(f.theta_mean);
   const std::size_t within_bar =
       f.p_interacting >= 0.5
           ? static_cast<std::size_t>(
@@ -516,12 +517,12 @@ void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
     return;
   }
   const double var = predictive_position_variance(f);
-  if (interacted) ++f.informative[2], ++f.informative[3];
+  if (interacted) ++f.informative[kHorizon], ++f.informative[kRadius];
   update_grid(f, interacted ? &seen : nullptr, dt, var);
   // Held back by neighbours, the walking velocity says little about the preferred one: the
   // speed and direction learn from the step only as far as free walking is probable.
   update_kinematics(f, seen, 1.0 - f.p_interacting);
-  ++f.informative[4];
+  ++f.informative[kPreferredSpeed];
   f.standing = false;
   remember_speed(f, seen.time_s);
   relax_speed(f, dt);
@@ -641,7 +642,7 @@ void FilterEngine::update_kinematics(Filter& f, const Sighting& seen,
       kin(f, i)[c] += dz[i];
   }
   for (std::size_t i = 0; i < mk_; ++i)
-    kin(f, i)[kSpeed] = reflect(4, kin(f, i)[kSpeed]);
+    kin(f, i)[kSpeed] = reflect(kPreferredSpeed, kin(f, i)[kSpeed]);
   f.last_x = seen.x_m;
   f.last_y = seen.y_m;
 }
@@ -658,11 +659,11 @@ void FilterEngine::relax_speed(Filter& f, double dt_s) const {
   for (std::size_t i = 0; i < mk_; ++i)
     var += std::pow(kin(f, i)[kSpeed] - mean, 2);
   const double sd = std::sqrt(var / (n - 1));
-  if (!(sd > 1e-9) || sd >= prior_sd_[4]) return;
-  const double factor = (sd + lambda * (prior_sd_[4] - sd)) / sd;
+  if (!(sd > 1e-9) || sd >= prior_sd_[kPreferredSpeed]) return;
+  const double factor = (sd + lambda * (prior_sd_[kPreferredSpeed] - sd)) / sd;
   for (std::size_t i = 0; i < mk_; ++i) {
     double& u = kin(f, i)[kSpeed];
-    u = reflect(4, mean + (u - mean) * factor);
+    u = reflect(kPreferredSpeed, mean + (u - mean) * factor);
   }
 }
 
@@ -672,8 +673,9 @@ std::pair<double, double> FilterEngine::dominance_moments(const Filter& f) const
   double m = 0, m2 = 0;
   const double n = static_cast<double>(mk_);
   for (std::size_t i = 0; i < mk_; ++i) {
-    const double u =
-        std::clamp(static_cast<float>(kin(f, i)[kSpeed]), form_.lo[4], form_.hi[4]) * form_.c[4];
+    const double u = std::clamp(static_cast<float>(kin(f, i)[kSpeed]), form_.lo[kPreferredSpeed],
+                                form_.hi[kPreferredSpeed]) *
+                     form_.c[kPreferredSpeed];
     m += u / n, m2 += u * u / n;
   }
   const double mean = form_.c0 + f.grid_dominance_mean + m;
@@ -754,8 +756,8 @@ void FilterEngine::summarise_parameters(const Filter& f, const SpeedMoments& spe
       pe.sd = std::sqrt(speed_var);
       // Student-t quantile with mk - 1 degrees of freedom: the sd is an ensemble estimate.
       const double t95 = student_t95(mk_ - 1);
-      pe.low = std::max(s_.support.min[4], speed_mean - t95 * pe.sd);
-      pe.high = std::min(s_.support.max[4], speed_mean + t95 * pe.sd);
+      pe.low = std::max(s_.support.min[kPreferredSpeed], speed_mean - t95 * pe.sd);
+      pe.high = std::min(s_.support.max[kPreferredSpeed], speed_mean + t95 * pe.sd);
     }
     pe.prior_sd = prior_sd_[k];
     pe.informative_steps = f.informative[k];
@@ -803,7 +805,7 @@ void FilterEngine::sample_dominance(const Filter& f, const SpeedMoments& speed,
     }
     // Speed: mean + sd * z, z from the inverse logistic approximation of the normal quantile.
     const double t = std::clamp(radical_inverse(s + 1, kBases[4]), 1e-6, 1 - 1e-6);
-    p[4] = speed_mean + speed_sd * 0.5513 * std::log(t / (1 - t));
+    p[kPreferredSpeed] = speed_mean + speed_sd * 0.5513 * std::log(t / (1 - t));
     d[s] = dominance_of(model_, p);
   }
   double mean = 0, sq = 0;

@@ -17,8 +17,11 @@ namespace pdm::identify::detail {
 inline constexpr std::size_t kP = kMotionParameterCount;
 // EAKF state: position, velocity, preferred direction, preferred speed.
 inline constexpr std::size_t kPx = 0, kPy = 1, kVx = 2, kVy = 3, kDir = 4, kSpeed = 5, kKin = 6;
-// Interaction parameters: neighbour distance, max neighbours, planning horizon, radius.
+// Interaction parameters: neighbour distance, max neighbours, planning horizon, radius (the
+// first four of the motion parameters, MotionParameters order); the fifth is the preferred speed.
 inline constexpr std::size_t kTheta = 4;
+inline constexpr std::size_t kNeighbourDistance = 0, kMaxNeighbours = 1, kHorizon = 2, kRadius = 3,
+                             kPreferredSpeed = 4;
 inline constexpr std::size_t kMaxCandidates = 40;  // the support's largest max_neighbors
 inline constexpr std::size_t kSpeedHistory = 16;   // walking steps remembered (>= 1.5 s at 0.1 s)
 
@@ -127,7 +130,7 @@ class FilterEngine {
   double* kin(Filter& f, std::size_t i) const { return f.x.data() + i * kKin; }
   const double* kin(const Filter& f, std::size_t i) const { return f.x.data() + i * kKin; }
   double reflect(std::size_t k, double u) const;
-  sim::AgentSettings agent_settings(const double* theta) const;
+  sim::AgentSettings agent_settings(const std::array<double, kTheta>& theta) const;
   void gather_neighbours(Filter& f, const Snapshot& snap, const SpatialGrid& grid,
                          std::uint32_t self) const;
   void initialise_state(Filter& f, const Sighting& seen) const;
