@@ -128,6 +128,7 @@ Tally score(const SyntheticCrowd& crowd, const std::vector<double>& oracle, doub
   if (const char* v = std::getenv("PDM_T_STEP")) settings.model_step_s = std::atof(v);
   if (const char* v = std::getenv("PDM_T_DIR")) settings.direction_noise_rad = std::atof(v);
   if (const char* v = std::getenv("PDM_T_VEL")) settings.velocity_noise_mps = std::atof(v);
+  if (const char* v = std::getenv("PDM_T_THR")) settings.interaction_threshold_mps = std::atof(v);
   const double prior_d = prior_mean_dominance(model);
   const IdentifyResult result = identify_tracks(crowd.tracks, model, settings);
   const ParameterPrior prior = settings.prior;
