@@ -7,7 +7,7 @@
 
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
-#include "pdm/results/fit_report.h"
+#include "pdm/pipeline/fit.h"
 #include "pdm/study/labels.h"
 #include "verbs.h"
 
@@ -52,7 +52,7 @@ void register_fit(CLI::App& app) {
   cmd->add_option("-o,--out", o->out, "output folder (model.json, report.md/html, figures/)")
       ->required();
   cmd->callback([o] {
-    results::FitJob job;
+    pipeline::FitJob job;
     if (o->db.empty() && o->labels.empty())
       throw InputError("", 0, "pdm fit", "give --labels FILE or --db study.db");
     if (!o->db.empty()) {
@@ -77,7 +77,7 @@ void register_fit(CLI::App& app) {
     job.bootstrap_replicates = o->bootstrap;
     job.seed = o->seed;
     job.out_dir = o->out;
-    const auto s = results::run_fit(job);
+    const auto s = pipeline::run_fit(job);
     std::printf("fit %s: n=%d, R2 (uncentred) %s, LOOCV MAE %s (accuracy %s %%)\n",
                 std::string(regression::form_name(s.fit.form)).c_str(), s.fit.n,
                 format_fixed(s.fit.r2_uncentred, 3).c_str(), format_fixed(s.loocv.mae, 4).c_str(),

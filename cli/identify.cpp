@@ -7,7 +7,7 @@
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
 #include "pdm/identify/run.h"
-#include "pdm/results/identify_figure.h"
+#include "pdm/report/identify_figure.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -86,7 +86,7 @@ void register_identify(CLI::App& app) {
       o->run.import.csv_columns[key] = c.substr(eq + 1);
     }
     o->run.progress = !o->quiet;
-    o->run.draw_tracks = results::identify_tracks_png;
+    o->run.draw_tracks = report::identify_tracks_png;
     const auto report = identify::run_identify(o->run);
     std::fputs(report.summary.c_str(), stdout);
   });

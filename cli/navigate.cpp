@@ -9,7 +9,7 @@
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
 #include "pdm/navigation/crowd.h"
-#include "pdm/results/navigation_figure.h"
+#include "pdm/report/navigation_figure.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -144,7 +144,7 @@ void register_navigate(CLI::App& app) {
       write_file_atomic(dir / "runs.csv", navigation::crowd_runs_csv(summary));
       write_file_atomic(dir / "complementarity.csv",
                         navigation::crowd_complementarity_csv(summary));
-      results::write_crowd_figure(summary, dir / "figure");
+      report::write_crowd_figure(summary, dir / "figure");
       std::printf("wrote %s/{runs.csv,complementarity.csv,figure.png,figure.svg}\n",
                   opt->out_dir.c_str());
     }

@@ -11,8 +11,8 @@
 
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
+#include "pdm/pipeline/stimulus_build.h"
 #include "pdm/renderer/video.h"
-#include "pdm/results/stimulus_build.h"
 #include "pdm/scenarios/run.h"
 #include "pdm/scenarios/scenario.h"
 #include "verbs.h"
@@ -62,12 +62,12 @@ void run_render(const RenderArgs& a) {
   const auto reference_run = scenarios::run_scenario(reference);
   const auto question_run = scenarios::run_scenario(question);
   const auto reference_frames = renderer::render_sequence(
-      results::render_scene_for(reference), reference_run.trajectory, settings, &character);
+      pipeline::render_scene_for(reference), reference_run.trajectory, settings, &character);
   renderer::StimulusOptions options;
   options.character = &character;
   if (!a.frames_dir.empty()) options.frames_dir = a.frames_dir;
   const auto summary =
-      renderer::render_stimulus(results::render_scene_for(question), question_run.trajectory,
+      renderer::render_stimulus(pipeline::render_scene_for(question), question_run.trajectory,
                                 reference_frames, settings, a.out, options);
   std::printf("rendered %s: %zu frames (%.2f s) at %dx%d, reference left, question right\n",
               a.out.c_str(), summary.frame_count, summary.duration_s, summary.width,

@@ -1,7 +1,7 @@
 // `pdm reproduce`: the paper's study end to end (results/reproduce.h, docs/reproduce.md):
 // stimuli, site, plan, ratings, import, labels, fit, analyses, identification, navigation,
 // vehicle and the report; resumable stage by stage.
-#include "pdm/results/reproduce.h"
+#include "pdm/pipeline/reproduce.h"
 
 #include <cstdio>
 #include <memory>
@@ -48,7 +48,7 @@ void register_reproduce(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("-q,--quiet", a->quiet, "no progress output");
   cmd->callback([a] {
-    results::ReproduceOptions o;
+    pipeline::ReproduceOptions o;
     o.run_dir = a->run;
     o.quick = a->quick;
     o.seed = a->seed;
@@ -57,7 +57,7 @@ void register_reproduce(CLI::App& app) {
       o.ratings.emplace_back(f);
     if (!a->eth.empty()) o.eth = a->eth;
     o.progress = !a->quiet;
-    const results::ReproduceSummary s = results::run_reproduce(o);
+    const pipeline::ReproduceSummary s = pipeline::run_reproduce(o);
     int reused = 0, skipped = 0;
     for (const auto& st : s.stages) {
       reused += st.reused ? 1 : 0;

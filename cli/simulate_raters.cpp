@@ -4,8 +4,8 @@
 
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
+#include "pdm/pipeline/synthetic_ratings.h"
 #include "pdm/regression/panel.h"
-#include "pdm/results/synthetic_ratings.h"
 #include "pdm/study/manifest.h"
 #include "pdm/study/plan.h"
 #include "verbs.h"
@@ -42,7 +42,7 @@ void register_simulate_raters(CLI::App& app) {
   cmd->callback([o] {
     const auto manifest = study::read_manifest(o->set);
     const auto plan = study::read_plan(o->plan, manifest);
-    const results::SyntheticBatch batch = results::synthetic_mturk_batch(
+    const pipeline::SyntheticBatch batch = pipeline::synthetic_mturk_batch(
         manifest, plan, regression::load_model(o->truth), o->raters, o->seed);
     write_file_atomic(o->out, batch.csv);
     std::size_t videos = 0;

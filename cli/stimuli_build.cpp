@@ -10,8 +10,8 @@
 
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
-#include "pdm/results/stimulus_analysis.h"
-#include "pdm/results/stimulus_build.h"
+#include "pdm/pipeline/stimulus_analysis.h"
+#include "pdm/pipeline/stimulus_build.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -42,8 +42,8 @@ std::pair<int, int> parse_pair(const std::string& text, char sep, const std::str
   return {static_cast<int>(*a), static_cast<int>(*b)};
 }
 
-results::StimulusBuildOptions options_from(const BuildArgs& a) {
-  results::StimulusBuildOptions o;
+pipeline::StimulusBuildOptions options_from(const BuildArgs& a) {
+  pipeline::StimulusBuildOptions o;
   o.set_dir = a.set;
   o.jobs = a.jobs;
   if (!a.shard.empty()) {
@@ -67,7 +67,7 @@ results::StimulusBuildOptions options_from(const BuildArgs& a) {
   return o;
 }
 
-void print_analysis(const results::StimulusAnalysis& an) {
+void print_analysis(const pipeline::StimulusAnalysis& an) {
   if (an.exit_ratio)
     std::printf(
         "narrow exit: most dominant %s exits in %.2f x the time of most submissive %s "
@@ -82,7 +82,7 @@ void print_analysis(const results::StimulusAnalysis& an) {
 
 void run_build(const BuildArgs& a) {
   const auto o = options_from(a);
-  const auto s = results::build_stimuli(o);
+  const auto s = pipeline::build_stimuli(o);
   std::printf("stimuli build %d/%d: %zu entries, %zu built, %zu already done (%.1f s)\n",
               o.shard_index, o.shard_count, s.entries, s.built, s.skipped, s.wall_s);
   if (s.reference_render_s > 0)
@@ -135,7 +135,7 @@ void register_stimuli_build(CLI::App& app) {
       "merge", "verify every entry's video hash from the shard records; write the manifest");
   merge->add_option("set", *merge_set, "set folder holding manifest.json and shards/")->required();
   merge->callback([merge_set] {
-    const auto s = results::merge_stimuli(*merge_set);
+    const auto s = pipeline::merge_stimuli(*merge_set);
     std::printf("merged %zu entries from %zu shard files into %s/manifest.json\n", s.entries,
                 s.shard_files, merge_set->c_str());
   });
@@ -151,9 +151,9 @@ void register_stimuli_build(CLI::App& app) {
   analyse->add_option("--scenario-dir", an->scenario_dir,
                       "read <scenario>.toml from here instead of the built-in study scenarios");
   analyse->callback([an] {
-    results::AnalysisOptions o;
+    pipeline::AnalysisOptions o;
     if (!an->scenario_dir.empty()) o.scenario_dir = an->scenario_dir;
-    print_analysis(results::analyse_stimuli(an->set, o));
+    print_analysis(pipeline::analyse_stimuli(an->set, o));
   });
 }
 

@@ -13,7 +13,7 @@
 #include "pdm/common/text.h"
 #include "pdm/common/version.h"
 #include "pdm/regression/power.h"
-#include "pdm/results/report.h"
+#include "pdm/report/report.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -90,16 +90,16 @@ std::string power_csv(const regression::PowerResult& r, const PowerArgs& a) {
   return out;
 }
 
-results::Figure width_figure(const regression::PowerResult& r, const std::vector<Target>& targets) {
-  results::Chart chart;
+report::Figure width_figure(const regression::PowerResult& r, const std::vector<Target>& targets) {
+  report::Chart chart;
   chart.x_label = "participants (6 videos each)";
   chart.y_label = "expected 95 % interval width (dominance per normalised unit)";
   size_t colour = 0;
   for (size_t k = 0; k < r.keys.size(); ++k) {
     for (int v : {r.cells.front().videos_per_scenario}) {
-      results::Series sim{r.keys[k] + " (simulated)", results::SeriesKind::points, {}, {}, {}, {},
-                          results::palette(colour)};
-      results::Series fit{"", results::SeriesKind::line, {}, {}, {}, {}, results::palette(colour)};
+      report::Series sim{r.keys[k] + " (simulated)", report::SeriesKind::points, {}, {}, {}, {},
+                         report::palette(colour)};
+      report::Series fit{"", report::SeriesKind::line, {}, {}, {}, {}, report::palette(colour)};
       for (const auto& c : r.cells)
         if (c.videos_per_scenario == v) {
           sim.x.push_back(c.participants);
@@ -164,9 +164,9 @@ void run_power(const PowerArgs& a) {
 
   const std::filesystem::path out(a.out);
   write_file_atomic(out / "power.csv", power_csv(r, a));
-  results::Document doc;
+  report::Document doc;
   doc.title = "Study size: expected precision by simulation";
-  results::Table t{{"participants", "videos/scenario"}, {}, {}};
+  report::Table t{{"participants", "videos/scenario"}, {}, {}};
   for (const auto& k : r.keys)
     t.header.push_back("width " + k);
   t.header.emplace_back("LOOCV MAE");
@@ -208,7 +208,7 @@ void run_power(const PowerArgs& a) {
       doc.paragraph(line + " (curve w² = " + format_double(curve.a) + " + " +
                     format_double(curve.b) + " / participants).");
     }
-  const auto files = results::write_report(doc, out, "power");
+  const auto files = report::write_report(doc, out, "power");
   std::printf("wrote power.csv and %zu report files to %s\n", files.size(), a.out.c_str());
 }
 

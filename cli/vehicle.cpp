@@ -8,7 +8,7 @@
 
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
-#include "pdm/results/navigation_figure.h"
+#include "pdm/report/navigation_figure.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -73,7 +73,7 @@ void register_vehicle(CLI::App& app) {
       std::printf("wrote %s\n", opt->csv.c_str());
     }
     if (!opt->figure.empty()) {
-      results::write_crossing_figure(report, opt->figure);
+      report::write_crossing_figure(report, opt->figure);
       std::printf("wrote %s.png and %s.svg\n", opt->figure.c_str(), opt->figure.c_str());
     }
   });

@@ -13,7 +13,7 @@ target_compile_definitions(pdm_testing PUBLIC
   PDM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   PDM_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-foreach(lib common sim scenarios regression renderer study study_server study_site identify navigation results stimuli_build reproduce cluster examples cli runtime_install)
+foreach(lib common sim scenarios regression renderer study study_server study_site identify navigation report pipeline stimuli_build reproduce cluster examples cli runtime_install architecture)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/CMakeLists.txt)
     add_subdirectory(${lib})
   endif()

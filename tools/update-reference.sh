@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates results/reference/: the report of the default `pdm reproduce --quick` run (seed 1,
+# Regenerates tests/reproduce/reference/: the report of the default `pdm reproduce --quick` run (seed 1,
 # ETH from ../shared), without timing.* (wall-clock) and without the MP4s (videos.sha256 lists
 # them). tests/reproduce (Reproduce.QuickRunMatchesTheCommittedReference) checks it byte for byte.
 # Usage: tools/update-reference.sh [BUILD_DIR]   (default build/release; pdm is built there)
@@ -17,8 +17,8 @@ trap 'rm -rf "$tmp"' EXIT
 "$build/bin/pdm" reproduce --quick -o "$tmp/run" --eth "$eth" --jobs 2
 rm -f "$tmp/run/report/timing.md" "$tmp/run/report/timing.html"
 find "$tmp/run/report" -name '.*' -exec rm -rf {} +
-rm -rf results/reference.new
-cp -r "$tmp/run/report" results/reference.new
-rm -rf results/reference
-mv results/reference.new results/reference
-echo "results/reference/ regenerated ($(find results/reference -type f | wc -l) files); review with git diff --stat results/reference"
+rm -rf tests/reproduce/reference.new
+cp -r "$tmp/run/report" tests/reproduce/reference.new
+rm -rf tests/reproduce/reference
+mv tests/reproduce/reference.new tests/reproduce/reference
+echo "tests/reproduce/reference/ regenerated ($(find tests/reproduce/reference -type f | wc -l) files); review with git diff --stat tests/reproduce/reference"

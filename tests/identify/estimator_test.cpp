@@ -197,7 +197,7 @@ TEST(Estimator, SharedEthSequenceEndToEnd) {
   EXPECT_NEAR(pref_median, walking_median, 0.2);
   for (const char* name : {"pedestrians.csv", "frames.csv", "timing.csv"})
     EXPECT_TRUE(std::filesystem::exists(options.out_dir / name)) << name;
-  // The figure is drawn only with a drawing function (results::identify_tracks_png).
+  // The figure is drawn only with a drawing function (report::identify_tracks_png).
   EXPECT_FALSE(std::filesystem::exists(options.out_dir / "tracks.png"));
 }
 

@@ -1,14 +1,14 @@
-// The navigation figures drawn through results/ (cairo): PNG and SVG, deterministic bytes,
+// The navigation figures drawn through report/ (cairo): PNG and SVG, deterministic bytes,
 // a caption that names what is drawn, and clear errors for runs without frames or traces.
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "pdm/common/error.h"
-#include "pdm/results/navigation_figure.h"
+#include "pdm/report/navigation_figure.h"
 #include "testing.h"
 
-namespace pdm::results {
+namespace pdm::report {
 namespace {
 
 navigation::CrowdSummary small_run() {
@@ -60,4 +60,4 @@ TEST(NavigationFigure, CrossingFigureHasOnePanelPerCase) {
 }
 
 }  // namespace
-}  // namespace pdm::results
+}  // namespace pdm::report

@@ -71,8 +71,10 @@ void expect_clmm_agrees(const RaterData& data) {
 TEST(RaterModelsR, QuickRunStudyIsTheCommittedOne) {
   // The regenerated ratings give the committed quick run's labels.
   const RaterData data = testing::quick_run_study();
-  const CsvTable labels = parse_csv_table(
-      read_file(pdm::testing::source_dir() / "results/reference/tables/labels.csv"), "labels.csv");
+  const CsvTable labels =
+      parse_csv_table(read_file(pdm::testing::source_dir() / "tests" / "reproduce" / "reference" /
+                                "tables" / "labels.csv"),
+                      "labels.csv");
   ASSERT_EQ(labels.rows.size(), data.videos.rows.size());
   const size_t c_d = *labels.column("d");
   for (size_t i = 0; i < labels.rows.size(); ++i) {

@@ -12,7 +12,7 @@
 namespace pdm::regression::testing {
 
 /// The quick reproduce run's ratings, regenerated with the panel from
-/// results/reference/tables/manifest.json and plan.csv (the run's synthetic stage does the
+/// tests/reproduce/reference/tables/manifest.json and plan.csv (the run's synthetic stage does the
 /// same). `labels` receives the label of every video for a cross-check.
 RaterData quick_run_study();
 

@@ -1,5 +1,5 @@
 pdm_add_test(stimuli_build
   SOURCES build_test.cpp
-  DEPS pdm::results pdm::study pdm::scenarios pdm::renderer
+  DEPS pdm::pipeline pdm::study pdm::scenarios pdm::renderer
   LABELS slow
   TIMEOUT 300)

@@ -16,7 +16,7 @@
 #include "pdm/common/files.h"
 #include "pdm/common/progress.h"
 #include "pdm/common/sha256.h"
-#include "pdm/results/stimulus_build.h"
+#include "pdm/pipeline/stimulus_build.h"
 #include "pdm/scenarios/run.h"
 #include "pdm/scenarios/study.h"
 #include "pdm/study/design.h"
@@ -43,9 +43,9 @@ fs::path designed_set(const fs::path& dir) {
   return dir;
 }
 
-results::StimulusBuildOptions tiny_options(const fs::path& set, int jobs) {
+pipeline::StimulusBuildOptions tiny_options(const fs::path& set, int jobs) {
   Progress::set_quiet(true);
-  results::StimulusBuildOptions o;
+  pipeline::StimulusBuildOptions o;
   o.set_dir = set;
   o.settings.width = 160;
   o.settings.height = 90;
@@ -95,7 +95,7 @@ TEST(StimuliBuild, BuildsRerunSkipsAndFreshBuildIsIdentical) {
   const fs::path a = designed_set(root / "a");
   auto oa = tiny_options(a, 1);
   oa.frames = true;
-  const auto sa = results::build_stimuli(oa);
+  const auto sa = pipeline::build_stimuli(oa);
   EXPECT_EQ(sa.entries, 6U);
   EXPECT_EQ(sa.built, 6U);
   EXPECT_TRUE(sa.merged);
@@ -116,7 +116,7 @@ TEST(StimuliBuild, BuildsRerunSkipsAndFreshBuildIsIdentical) {
 
   // Rerun: everything is found with its recorded hash, nothing changes.
   const std::string manifest_a = read_file(a / "manifest.json");
-  const auto rerun = results::build_stimuli(tiny_options(a, 1));
+  const auto rerun = pipeline::build_stimuli(tiny_options(a, 1));
   EXPECT_EQ(rerun.built, 0U);
   EXPECT_EQ(rerun.skipped, 6U);
   EXPECT_EQ(read_file(a / "manifest.json"), manifest_a);
@@ -129,7 +129,7 @@ TEST(StimuliBuild, BuildsRerunSkipsAndFreshBuildIsIdentical) {
     const fs::path b = designed_set(root / name);
     auto ob = tiny_options(b, 2);
     ob.frames = true;
-    results::build_stimuli(ob);
+    pipeline::build_stimuli(ob);
     EXPECT_EQ(read_file(b / "manifest.json"), manifest_a) << name;
     EXPECT_EQ(read_file(b / "manifest.csv"), read_file(a / "manifest.csv")) << name;
     for (const char* sub : {"videos", "trajectories", "frames", "analysis"})
@@ -145,27 +145,27 @@ TEST(StimuliBuild, BuildsRerunSkipsAndFreshBuildIsIdentical) {
 TEST(StimuliBuild, ShardedBuildAndMergeEqualTheSingleBuild) {
   const fs::path root = testing::temp_dir();
   const fs::path single = designed_set(root / "single");
-  results::build_stimuli(tiny_options(single, 1));
+  pipeline::build_stimuli(tiny_options(single, 1));
 
   const fs::path sharded = designed_set(root / "sharded");
   auto o1 = tiny_options(sharded, 1);
   o1.shard_index = 1;
   o1.shard_count = 2;
-  const auto s1 = results::build_stimuli(o1);
+  const auto s1 = pipeline::build_stimuli(o1);
   EXPECT_EQ(s1.entries, 3U);
   EXPECT_FALSE(s1.merged);
   EXPECT_TRUE(fs::is_regular_file(sharded / "shards" / "1-of-2.json"));
   // Half the set is missing: the merge refuses and names what is missing.
   try {
-    results::merge_stimuli(sharded);
+    pipeline::merge_stimuli(sharded);
     ADD_FAILURE() << "merge with a missing shard succeeded";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("3 entries have no video"), std::string::npos) << e.what();
   }
   auto o2 = o1;
   o2.shard_index = 2;
-  results::build_stimuli(o2);
-  const auto merged = results::merge_stimuli(sharded);
+  pipeline::build_stimuli(o2);
+  const auto merged = pipeline::merge_stimuli(sharded);
   EXPECT_EQ(merged.entries, 6U);
   EXPECT_EQ(merged.shard_files, 2U);
   EXPECT_EQ(read_file(sharded / "manifest.json"), read_file(single / "manifest.json"));
@@ -181,11 +181,11 @@ TEST(StimuliBuild, Mp4StreamIsH264Yuv420p30FpsWithTheRunsFrames) {
       << "ffprobe is not installed (Debian package ffmpeg, tools/debian-packages.txt)";
   const fs::path set = designed_set(testing::temp_dir() / "set");
   const auto o = tiny_options(set, 1);
-  results::build_stimuli(o);
+  pipeline::build_stimuli(o);
   const auto m = study::read_manifest(set);
   const auto* ref = m.find(study::reference_video_id("standing_group"));
   ASSERT_NE(ref, nullptr);
-  const auto run = scenarios::run_scenario(results::entry_scenario(*ref, o.overrides, {}));
+  const auto run = scenarios::run_scenario(pipeline::entry_scenario(*ref, o.overrides, {}));
   const std::string probe = run_command(
       "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
       "stream=codec_name,pix_fmt,r_frame_rate,nb_read_frames,width,height -of "
@@ -209,7 +209,7 @@ TEST(StimuliBuild, Mp4StreamIsH264Yuv420p30FpsWithTheRunsFrames) {
 
 TEST(StimuliBuild, InterruptedBuildResumesWithOnlyTheMissingVideo) {
   const fs::path set = designed_set(testing::temp_dir() / "set");
-  results::build_stimuli(tiny_options(set, 1));
+  pipeline::build_stimuli(tiny_options(set, 1));
   const std::string manifest = read_file(set / "manifest.json");
   const auto m = study::read_manifest(set);
   const auto& victim = *m.questions("narrow_exit").back();
@@ -227,7 +227,7 @@ TEST(StimuliBuild, InterruptedBuildResumesWithOnlyTheMissingVideo) {
     e.video_sha256.reset(), e.render_json.reset();
   study::write_manifest(set, unmerged);
 
-  const auto s = results::build_stimuli(tiny_options(set, 1));
+  const auto s = pipeline::build_stimuli(tiny_options(set, 1));
   EXPECT_EQ(s.built, 1U);
   EXPECT_EQ(s.skipped, 5U);
   // The rebuilt video has the bytes of the original; the merged manifest is the same.
@@ -237,9 +237,9 @@ TEST(StimuliBuild, InterruptedBuildResumesWithOnlyTheMissingVideo) {
     EXPECT_EQ(e.video_sha256.value_or(""), sha256_file(set / e.video)) << e.id;
 }
 
-std::string one_line_error(const results::StimulusBuildOptions& o) {
+std::string one_line_error(const pipeline::StimulusBuildOptions& o) {
   try {
-    results::build_stimuli(o);
+    pipeline::build_stimuli(o);
   } catch (const std::exception& e) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;

@@ -4,7 +4,7 @@
 // Outputs in the output folder (docs/identify.md): pedestrians.csv (one row per pedestrian:
 // parameters with spread and identifiability, dominance with a 90 % interval), frames.csv
 // (frame, time, id, x, y, d, d_sd), tracks.png (top view coloured by dominance, when a drawing
-// function is given: results::identify_tracks_png, so that cairo stays out of the runtime) and
+// function is given: report::identify_tracks_png, so that cairo stays out of the runtime) and
 // timing.csv (the paper's timing-table layout; wall-clock, so kept out of the byte-compared files).
 #include <filesystem>
 #include <functional>
@@ -25,7 +25,7 @@ struct IdentifyRunOptions {
   std::filesystem::path out_dir;
   bool progress = true;  ///< progress lines on stderr for this call (no process-wide state)
   /// Draws tracks.png from the result; unset: no tracks.png. `pdm identify` passes
-  /// results::identify_tracks_png.
+  /// report::identify_tracks_png.
   std::function<std::string(const IdentifyResult&, const TrackSet&)> draw_tracks;
 };
 
