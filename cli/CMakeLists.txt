@@ -9,6 +9,7 @@ add_executable(pdm
   identify.cpp
   model.cpp
   navigate.cpp
+  options.cpp
   render.cpp
   reproduce.cpp
   simulate.cpp

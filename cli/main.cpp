@@ -16,6 +16,14 @@ CLI::App& noun(CLI::App& app, const std::string& name, const std::string& descri
   return *sub;
 }
 
+CLI::App& stimuli_noun(CLI::App& app) {
+  return noun(app, "stimuli", "stimulus sets: design the videos' parameters, build them");
+}
+
+CLI::App& study_noun(CLI::App& app) {
+  return noun(app, "study", "the perception study: plan, site, imports, labels");
+}
+
 namespace {
 
 void register_all(CLI::App& app) {

@@ -13,7 +13,7 @@
 namespace pdm::cli {
 
 void register_simulate_raters(CLI::App& app) {
-  auto& study = noun(app, "study", "perception study: plan, site, imports, labels");
+  auto& study = study_noun(app);
   struct Options {
     std::string set, plan, truth = "paper", out;
     std::uint64_t seed = 1;

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "options.h"
 #include "pdm/common/error.h"
-#include "pdm/common/text.h"
 #include "pdm/pipeline/stimulus_analysis.h"
 #include "pdm/pipeline/stimulus_build.h"
 #include "verbs.h"
@@ -21,9 +21,9 @@ struct BuildArgs {
   std::string set;
   int jobs = 0;
   std::string shard;
-  std::string size = "960x540";
-  int crf = 20;
-  std::string preset = "veryfast";
+  std::string size = frame_size_text(renderer::RenderSettings{});
+  int crf = renderer::RenderSettings{}.crf;
+  std::string preset = renderer::RenderSettings{}.preset;
   bool frames = false;
   bool no_aa = false;
   bool quick = false;
@@ -31,16 +31,6 @@ struct BuildArgs {
   std::string scenario_dir;
   std::vector<std::string> sets;
 };
-
-std::pair<int, int> parse_pair(const std::string& text, char sep, const std::string& field,
-                               const std::string& expected) {
-  const auto at = text.find(sep);
-  const auto a = at == std::string::npos ? std::nullopt : parse_int(text.substr(0, at));
-  const auto b = at == std::string::npos ? std::nullopt : parse_int(text.substr(at + 1));
-  if (!a || !b || *a <= 0 || *b <= 0 || *a > 100000 || *b > 100000)
-    throw InputError("", 0, field, "expected " + expected + ", got '" + text + "'");
-  return {static_cast<int>(*a), static_cast<int>(*b)};
-}
 
 pipeline::StimulusBuildOptions options_from(const BuildArgs& a) {
   pipeline::StimulusBuildOptions o;
@@ -51,13 +41,9 @@ pipeline::StimulusBuildOptions options_from(const BuildArgs& a) {
     if (o.shard_index > o.shard_count)
       throw InputError("", 0, "--shard", "K must be at most N, got '" + a.shard + "'");
   }
-  auto [w, h] = parse_pair(a.quick ? std::string("480x270") : a.size, 'x', "--size",
-                           "WIDTHxHEIGHT with even sizes, e.g. 960x540");
-  if (w % 2 != 0 || h % 2 != 0 || w > 8192 || h > 8192)
-    throw InputError("", 0, "--size", "expected even sizes up to 8192, got '" + a.size + "'");
-  o.settings.width = w;
-  o.settings.height = h;
-  o.settings.msaa_samples = (a.no_aa || a.quick) ? 1 : 4;
+  // --quick: preview quality (480x270 per half, no anti-aliasing).
+  parse_frame_size(a.quick ? std::string("480x270") : a.size, "--size", o.settings);
+  o.settings.msaa_samples = (a.no_aa || a.quick) ? 1 : renderer::RenderSettings{}.msaa_samples;
   o.settings.crf = a.crf;
   o.settings.preset = a.preset;
   o.settings.character = a.character;
@@ -102,8 +88,7 @@ void run_build(const BuildArgs& a) {
 }  // namespace
 
 void register_stimuli_build(CLI::App& app) {
-  CLI::App& stimuli =
-      noun(app, "stimuli", "stimulus sets: design the videos' parameters, build them");
+  CLI::App& stimuli = stimuli_noun(app);
   auto args = std::make_shared<BuildArgs>();
   auto* cmd = stimuli.add_subcommand(
       "build", "simulate and render every manifest entry (resumable, parallel, shardable)");

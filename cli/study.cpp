@@ -151,7 +151,7 @@ void register_labels(CLI::App& study) {
 }  // namespace
 
 void register_study(CLI::App& app) {
-  CLI::App& study = noun(app, "study", "the perception study: plan, site, imports, labels");
+  CLI::App& study = study_noun(app);
   register_plan(study);
   register_import(study);
   register_labels(study);

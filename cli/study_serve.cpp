@@ -209,7 +209,7 @@ void register_exclude(CLI::App& study) {
 }  // namespace
 
 void register_study_serve(CLI::App& app) {
-  CLI::App& study = noun(app, "study", "the perception study: plan, site, imports, labels");
+  CLI::App& study = study_noun(app);
   register_serve(study);
   register_status(study);
   register_participants(study);

@@ -54,7 +54,7 @@ void run_site(const SiteArgs& a) {
 }  // namespace
 
 void register_study_site(CLI::App& app) {
-  auto& study = noun(app, "study", "perception study: plan, web site, imports, labels");
+  auto& study = study_noun(app);
   auto args = std::make_shared<SiteArgs>();
   auto* cmd = study.add_subcommand(
       "site",

@@ -11,6 +11,9 @@ namespace pdm::cli {
 /// Returns the noun subcommand `name` (e.g. "stimuli", "study"), creating it when absent, so that
 /// verbs in different files can share a noun.
 CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description);
+/// The nouns shared by several verb files, with their one description.
+CLI::App& stimuli_noun(CLI::App& app);  // `stimuli`
+CLI::App& study_noun(CLI::App& app);    // `study`
 
 // One line per verb file; the list in main.cpp calls them in this order.
 void register_vehicle(CLI::App& app);        // vehicle.cpp: `vehicle`

@@ -6,7 +6,8 @@
 find_package(nlohmann_json 3.11 REQUIRED)
 
 pdm_add_library(pipeline
-  SOURCES src/fit.cpp src/stimulus_build.cpp src/stimulus_analysis.cpp src/synthetic_ratings.cpp
+  SOURCES src/fit.cpp src/render.cpp src/stimulus_build.cpp src/stimulus_design.cpp
+          src/stimulus_analysis.cpp src/study_power.cpp src/synthetic_ratings.cpp
           src/reproduce.cpp src/reproduce_report.cpp
   PUBLIC_DEPS pdm::common pdm::regression pdm::renderer pdm::scenarios pdm::study pdm::report
   PRIVATE_DEPS pdm::navigation pdm::identify nlohmann_json::nlohmann_json)

@@ -6,7 +6,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
 
 pdm_add_library(report
-  SOURCES src/cairo_bytes.cpp src/plot.cpp src/report.cpp src/model_comparison.cpp
+  SOURCES src/cairo_bytes.cpp src/plot.cpp src/report.cpp src/model_comparison.cpp src/fit_report.cpp
           src/navigation_figure.cpp src/identify_figure.cpp
   PUBLIC_DEPS pdm::common pdm::regression pdm::navigation pdm::identify
   PRIVATE_DEPS PkgConfig::CAIRO)

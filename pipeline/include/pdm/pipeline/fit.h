@@ -9,6 +9,7 @@
 
 #include "pdm/regression/fit.h"
 #include "pdm/regression/model.h"
+#include "pdm/report/fit_report.h"
 #include "pdm/report/model_comparison.h"
 
 namespace pdm::pipeline {
@@ -16,6 +17,10 @@ namespace pdm::pipeline {
 struct FitJob {
   std::string labels_path;                  ///< labels CSV (docs/formats.md)
   std::optional<std::string> ratings_path;  ///< long ratings CSV, for the rater bootstrap
+  /// Study database (`pdm study import`) instead of labels_path: the labels and ratings are
+  /// computed from it as `pdm study labels` does and written to out_dir/labels.csv and
+  /// ratings.csv, so that the fit can be repeated from files alone.
+  std::optional<std::filesystem::path> study_db;
   regression::FitOptions options;
   bool per_scenario = false;
   int bootstrap_replicates = 1000;  ///< 0 = no bootstrap
@@ -28,18 +33,13 @@ struct FitJob {
   bool compare_models = false;
 };
 
-struct FitSummary {
-  regression::FitResult fit;
-  regression::LoocvResult loocv;
-  std::optional<regression::BootstrapResult> bootstrap_videos, bootstrap_raters;
-  /// Share of the residual variance explained by rater sampling noise of the labels (needs
-  /// ratings); the rest is between-video variation the parameters do not explain.
-  std::optional<double> rater_variance, residual_variance;
+/// The results the report shows (report::FitResults: OLS fit, LOOCV, bootstraps, variance split,
+/// model comparison, per-scenario fits), the rater-aware fits and the files written.
+struct FitSummary : report::FitResults {
   std::optional<regression::MixedFit> mixed;
   std::optional<regression::RaterLoocv> mixed_loocv;
   std::optional<regression::OrdinalFit> ordinal;
   std::optional<regression::RaterLoocv> ordinal_loocv;
-  std::optional<report::ModelComparison> comparison;  ///< when a rater-aware model was fitted
   std::vector<std::filesystem::path> written;
 };
 
