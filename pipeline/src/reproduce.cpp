@@ -23,6 +23,7 @@
 #include "pdm/pipeline/fit.h"
 #include "pdm/pipeline/stimulus_analysis.h"
 #include "pdm/pipeline/stimulus_build.h"
+#include "pdm/pipeline/stimulus_design.h"
 #include "pdm/pipeline/synthetic_ratings.h"
 #include "pdm/regression/model.h"
 #include "pdm/regression/panel.h"
@@ -157,15 +158,10 @@ study::Manifest read_set_manifest(const Context& c) {
 }
 
 StageResult stage_design(Context& c) {
-  study::DesignOptions o;
-  o.per_scenario = 12;
-  o.seed = c.options.seed;
-  for (const auto& f : scenarios::study_scenario_files()) {
-    const scenarios::Scenario s = scenarios::load_study_scenario(f.name);
-    o.scenarios.push_back({std::string(f.name), s.sha256, s.crowd_seed});
-  }
-  const study::Manifest m = study::design_stimuli(o);
-  study::write_manifest(c.at("design"), m);
+  StimulusDesignJob job;  // the paper's set: the four study scenarios x 12 questions
+  job.design.seed = c.options.seed;
+  job.out = c.at("design");
+  const study::Manifest m = design_stimulus_set(job);
   return {{"design/manifest.json", "design/manifest.csv"},
           {},
           false,
@@ -560,108 +556,114 @@ StageResult stage_report(Context& c) {
 
 // ---------------------------------------------------------------------------- the pipeline
 
+// ------------------------------------------------------------ stage options and inputs
+// What each stage's marker records: the options that change its outputs and its input files.
+
+Json no_options(const Context&) {
+  return Json::object();
+}
+Json seed_option(const Context& c) {
+  return Json{{"seed", c.options.seed}};
+}
+Json build_options(const Context& c) {
+  return Json{{"width", c.sizes.width},
+              {"height", c.sizes.height},
+              {"msaa", c.sizes.msaa},
+              {"overrides", c.sizes.overrides}};
+}
+Json plan_options(const Context& c) {
+  return Json{{"seed", c.options.seed}, {"participants", c.sizes.participants}};
+}
+Json ratings_options(const Context& c) {
+  return Json{{"seed", c.options.seed}, {"real", !c.options.ratings.empty()}};
+}
+Json import_options(const Context& c) {
+  return Json{{"real", !c.options.ratings.empty()}};
+}
+Json fit_options(const Context& c) {
+  return Json{
+      {"seed", c.options.seed}, {"bootstrap", c.sizes.bootstrap}, {"models", "ols mixed ordinal"}};
+}
+Json identify_options(const Context& c) {
+  return Json{{"seed", c.options.seed},
+              {"eth_frames", c.sizes.eth_frames},
+              {"eth", c.eth ? sha256_file(*c.eth) : std::string("absent")}};
+}
+Json navigation_options(const Context& c) {
+  return Json{{"seed", c.options.seed}, {"seeds", c.sizes.navigation_seeds}};
+}
+Json report_options(const Context& c) {
+  return Json{{"seed", c.options.seed}, {"quick", c.options.quick}};
+}
+
+using Inputs = std::vector<std::string>;
+Inputs no_inputs(const Context&) {
+  return {};
+}
+Inputs import_inputs(const Context& c) {
+  Inputs in{"set/manifest.json", "plan.csv", "ratings/summary.json"};
+  if (c.options.ratings.empty()) in.push_back("ratings/synthetic_batch_results.csv");
+  return in;
+}
+Inputs report_inputs(const Context&) {
+  return {"design/manifest.json",
+          "set/manifest.json",
+          "plan.csv",
+          "ratings/summary.json",
+          "labels",
+          "fit",
+          "set/analysis",
+          "analyses/summary.json",
+          "identify/summary.json",
+          "navigation/summary.json",
+          "vehicle/summary.json"};
+}
+/// Inputs that do not depend on the options.
+std::function<Inputs(const Context&)> fixed_inputs(Inputs inputs) {
+  return [inputs = std::move(inputs)](const Context&) { return inputs; };
+}
+
+std::vector<fs::path> no_external_inputs(const Context&) {
+  return {};
+}
+std::vector<fs::path> rating_exports(const Context& c) {
+  return c.options.ratings;
+}
+std::vector<fs::path> navigation_files(const Context& c) {
+  std::vector<fs::path> files;
+  for (const auto& n : navigation_scenarios())
+    files.push_back(c.source_dir / "scenarios" / "navigation" / (n + ".toml"));
+  return files;
+}
+
 std::vector<Stage> make_stages() {
-  const auto none = [](const Context&) { return std::vector<std::string>{}; };
-  const auto no_external = [](const Context&) { return std::vector<fs::path>{}; };
-  const auto seed_only = [](const Context& c) { return Json{{"seed", c.options.seed}}; };
-  std::vector<Stage> s;
-  s.push_back({"design", "design the stimulus set (4 scenarios x 12 + references)", seed_only, none,
-               no_external, stage_design});
-  s.push_back({"build", "build the stimulus videos",
-               [](const Context& c) {
-                 return Json{{"width", c.sizes.width},
-                             {"height", c.sizes.height},
-                             {"msaa", c.sizes.msaa},
-                             {"overrides", c.sizes.overrides}};
-               },
-               [](const Context&) { return std::vector<std::string>{"design/manifest.json"}; },
-               no_external, stage_build});
-  s.push_back({"plan", "plan the participants",
-               [](const Context& c) {
-                 return Json{{"seed", c.options.seed}, {"participants", c.sizes.participants}};
-               },
-               [](const Context&) { return std::vector<std::string>{"set/manifest.json"}; },
-               no_external, stage_plan});
-  s.push_back({"site", "build the study site", [](const Context&) { return Json::object(); },
-               [](const Context&) {
-                 return std::vector<std::string>{"set/manifest.json", "set/videos", "plan.csv"};
-               },
-               no_external, stage_site});
-  s.push_back({"ratings", "ratings (synthetic panel or real exports)",
-               [](const Context& c) {
-                 return Json{{"seed", c.options.seed}, {"real", !c.options.ratings.empty()}};
-               },
-               [](const Context&) {
-                 return std::vector<std::string>{"set/manifest.json", "plan.csv"};
-               },
-               [](const Context& c) { return c.options.ratings; }, stage_ratings});
-  s.push_back(
-      {"import", "import the ratings into study.db; labels",
-       [](const Context& c) {
-         return Json{{"real", !c.options.ratings.empty()}};
-       },
-       [](const Context& c) {
-         std::vector<std::string> in{"set/manifest.json", "plan.csv", "ratings/summary.json"};
-         if (c.options.ratings.empty()) in.push_back("ratings/synthetic_batch_results.csv");
-         return in;
-       },
-       [](const Context& c) { return c.options.ratings; }, stage_import});
-  s.push_back({"fit", "fit the PDM (LOOCV, bootstrap)",
-               [](const Context& c) {
-                 return Json{{"seed", c.options.seed},
-                             {"bootstrap", c.sizes.bootstrap},
-                             {"models", "ols mixed ordinal"}};
-               },
-               [](const Context&) {
-                 return std::vector<std::string>{"labels/labels.csv", "labels/ratings.csv"};
-               },
-               no_external, stage_fit});
-  s.push_back({"analyses", "narrow-exit times and trajectories",
-               [](const Context&) { return Json::object(); },
-               [](const Context&) {
-                 return std::vector<std::string>{"set/manifest.json", "set/trajectories"};
-               },
-               no_external, stage_analyses});
-  s.push_back({"identify", "identification on the ETH sequence",
-               [](const Context& c) {
-                 return Json{{"seed", c.options.seed},
-                             {"eth_frames", c.sizes.eth_frames},
-                             {"eth", c.eth ? sha256_file(*c.eth) : std::string("absent")}};
-               },
-               none, no_external, stage_identify});
-  s.push_back({"navigation", "robot navigation demonstrations",
-               [](const Context& c) {
-                 return Json{{"seed", c.options.seed}, {"seeds", c.sizes.navigation_seeds}};
-               },
-               none,
-               [](const Context& c) {
-                 std::vector<fs::path> files;
-                 for (const auto& n : navigation_scenarios())
-                   files.push_back(c.source_dir / "scenarios" / "navigation" / (n + ".toml"));
-                 return files;
-               },
-               stage_navigation});
-  s.push_back({"vehicle", "vehicle at a crossing", [](const Context&) { return Json::object(); },
-               none, no_external, stage_vehicle});
-  s.push_back({"report", "write the report",
-               [](const Context& c) {
-                 return Json{{"seed", c.options.seed}, {"quick", c.options.quick}};
-               },
-               [](const Context&) {
-                 return std::vector<std::string>{"design/manifest.json",
-                                                 "set/manifest.json",
-                                                 "plan.csv",
-                                                 "ratings/summary.json",
-                                                 "labels",
-                                                 "fit",
-                                                 "set/analysis",
-                                                 "analyses/summary.json",
-                                                 "identify/summary.json",
-                                                 "navigation/summary.json",
-                                                 "vehicle/summary.json"};
-               },
-               no_external, stage_report});
-  return s;
+  return {
+      {"design", "design the stimulus set (4 scenarios x 12 + references)", seed_option, no_inputs,
+       no_external_inputs, stage_design},
+      {"build", "build the stimulus videos", build_options, fixed_inputs({"design/manifest.json"}),
+       no_external_inputs, stage_build},
+      {"plan", "plan the participants", plan_options, fixed_inputs({"set/manifest.json"}),
+       no_external_inputs, stage_plan},
+      {"site", "build the study site", no_options,
+       fixed_inputs({"set/manifest.json", "set/videos", "plan.csv"}), no_external_inputs,
+       stage_site},
+      {"ratings", "ratings (synthetic panel or real exports)", ratings_options,
+       fixed_inputs({"set/manifest.json", "plan.csv"}), rating_exports, stage_ratings},
+      {"import", "import the ratings into study.db; labels", import_options, import_inputs,
+       rating_exports, stage_import},
+      {"fit", "fit the PDM (LOOCV, bootstrap)", fit_options,
+       fixed_inputs({"labels/labels.csv", "labels/ratings.csv"}), no_external_inputs, stage_fit},
+      {"analyses", "narrow-exit times and trajectories", no_options,
+       fixed_inputs({"set/manifest.json", "set/trajectories"}), no_external_inputs, stage_analyses},
+      {"identify", "identification on the ETH sequence", identify_options, no_inputs,
+       no_external_inputs, stage_identify},
+      {"navigation", "robot navigation demonstrations", navigation_options, no_inputs,
+       navigation_files, stage_navigation},
+      {"vehicle", "vehicle at a crossing", no_options, no_inputs, no_external_inputs,
+       stage_vehicle},
+      {"report", "write the report", report_options, report_inputs, no_external_inputs,
+       stage_report},
+  };
 }
 
 std::optional<fs::path> find_eth(const ReproduceOptions& o, const fs::path& source_dir) {
@@ -712,6 +714,60 @@ bool marker_matches(const fs::path& marker, const Json& options, const Json& inp
   return true;
 }
 
+/// Runs stage `i` of `n` unless its marker still matches; writes the marker after a run.
+StageReport run_stage(Context& c, const Stage& st, int i, int n) {
+  StageReport rep;
+  rep.name = st.name;
+  const bool progress = c.options.progress;
+  const fs::path marker = c.at("stages/" + st.name + ".json");
+  const Json opts = st.options(c);
+  const Json inputs = hashes(c.run, st.inputs(c));
+  const Json external = external_hashes(st.external_inputs(c));
+  if (marker_matches(marker, opts, inputs, external, c.run)) {
+    const Json m = read_json_file(marker);
+    rep.reused = true;
+    rep.skipped = m.value("skipped", false);
+    rep.note = m.value("note", "");
+    if (progress)
+      std::fprintf(stderr, "[%d/%d] %s: done earlier, reused (%s)\n", i + 1, n, st.name.c_str(),
+                   rep.note.c_str());
+    return rep;
+  }
+  if (progress)
+    std::fprintf(stderr, "[%d/%d] %s: %s ...\n", i + 1, n, st.name.c_str(), st.title.c_str());
+  fs::remove(marker);
+  const StageResult r = st.run(c);
+  Json m{{"format", kMarkerFormat},
+         {"version", 1},
+         {"stage", st.name},
+         {"options", opts},
+         {"inputs", inputs},
+         {"external_inputs", external},
+         {"outputs", hashes(c.run, r.outputs, r.exclude)},
+         {"exclude", r.exclude},
+         {"skipped", r.skipped},
+         {"note", r.note}};
+  write_json(marker, m);
+  rep.skipped = r.skipped;
+  rep.note = r.note;
+  if (progress)
+    std::fprintf(stderr, "[%d/%d] %s: %s%s\n", i + 1, n, st.name.c_str(),
+                 r.skipped ? "skipped: " : "", r.note.c_str());
+  return rep;
+}
+
+Context make_context(const ReproduceOptions& options) {
+  Context c;
+  c.options = options;
+  c.sizes = run_sizes(options.quick);
+  c.run = options.run_dir;
+  c.jobs = options.jobs > 0 ? options.jobs : cores();
+  for (const auto& f : options.ratings)
+    if (!fs::is_regular_file(f)) throw InputError(f.string(), 0, "--ratings", "no such file");
+  c.eth = find_eth(options, c.source_dir);
+  return c;
+}
+
 }  // namespace
 
 const std::vector<std::string>& reproduce_stage_names() {
@@ -725,14 +781,7 @@ const std::vector<std::string>& reproduce_stage_names() {
 }
 
 ReproduceSummary run_reproduce(const ReproduceOptions& options) {
-  Context c;
-  c.options = options;
-  c.sizes = run_sizes(options.quick);
-  c.run = options.run_dir;
-  c.jobs = options.jobs > 0 ? options.jobs : cores();
-  for (const auto& f : options.ratings)
-    if (!fs::is_regular_file(f)) throw InputError(f.string(), 0, "--ratings", "no such file");
-  c.eth = find_eth(options, c.source_dir);
+  Context c = make_context(options);
   ensure_writable_directory(c.run);
   Progress::set_quiet(!options.progress);
 
@@ -744,44 +793,10 @@ ReproduceSummary run_reproduce(const ReproduceOptions& options) {
   overall.set_unit_name("stages");
   for (int i = 0; i < n; ++i) {
     const Stage& st = stages[static_cast<size_t>(i)];
-    StageReport rep;
-    rep.name = st.name;
-    const fs::path marker = c.at("stages/" + st.name + ".json");
     const auto start = std::chrono::steady_clock::now();
+    StageReport rep;
     try {
-      const Json opts = st.options(c);
-      const Json inputs = hashes(c.run, st.inputs(c));
-      const Json external = external_hashes(st.external_inputs(c));
-      if (marker_matches(marker, opts, inputs, external, c.run)) {
-        const Json m = read_json_file(marker);
-        rep.reused = true;
-        rep.skipped = m.value("skipped", false);
-        rep.note = m.value("note", "");
-        if (options.progress)
-          std::fprintf(stderr, "[%d/%d] %s: done earlier, reused (%s)\n", i + 1, n, st.name.c_str(),
-                       rep.note.c_str());
-      } else {
-        if (options.progress)
-          std::fprintf(stderr, "[%d/%d] %s: %s ...\n", i + 1, n, st.name.c_str(), st.title.c_str());
-        fs::remove(marker);
-        const StageResult r = st.run(c);
-        Json m{{"format", kMarkerFormat},
-               {"version", 1},
-               {"stage", st.name},
-               {"options", opts},
-               {"inputs", inputs},
-               {"external_inputs", external},
-               {"outputs", hashes(c.run, r.outputs, r.exclude)},
-               {"exclude", r.exclude},
-               {"skipped", r.skipped},
-               {"note", r.note}};
-        write_json(marker, m);
-        rep.skipped = r.skipped;
-        rep.note = r.note;
-        if (options.progress)
-          std::fprintf(stderr, "[%d/%d] %s: %s%s\n", i + 1, n, st.name.c_str(),
-                       r.skipped ? "skipped: " : "", r.note.c_str());
-      }
+      rep = run_stage(c, st, i, n);
     } catch (const InputError& e) {
       throw InputError("stage '" + st.name + "' failed: " + e.what());
     } catch (const std::exception& e) {

@@ -49,6 +49,14 @@ void copy_file_atomic(const fs::path& from, const fs::path& to) {
   write_file_atomic(to, read_file(from));
 }
 
+/// A figure another stage drew: copied to report/figures/<name> and shown, when it exists.
+void add_copied_figure(Document& doc, const fs::path& from, const fs::path& report,
+                       const std::string& name, const std::string& caption) {
+  if (!fs::exists(from)) return;
+  copy_file_atomic(from, report / "figures" / name);
+  doc.image({"figures/" + name, caption});
+}
+
 struct Inputs {
   fs::path run;
   study::Manifest design;  ///< the set's manifest (with video hashes)
@@ -281,15 +289,15 @@ void trajectories_section(Document& doc, const Inputs& in, const fs::path& repor
   doc.heading("Trajectories (paper, Figure \"trajectories\")");
   for (const auto& [code, name] : std::vector<std::pair<std::string, std::string>>{
            {"SG", "Standing Group"}, {"NE", "Narrow Exit"}}) {
-    const fs::path src = in.run / "set" / "analysis" / ("trajectories_" + code + ".png");
-    if (!fs::exists(src)) continue;
-    copy_file_atomic(src, report / "figures" / ("trajectories_" + code + ".png"));
-    doc.image({"figures/trajectories_" + code + ".png",
-               name + ": top-down paths of the highlighted agent in every variant, coloured from "
-                      "blue (least dominant under the paper's PDM) to red (most dominant), the "
-                      "reference run in grey, walls black, S start and G goal; both axes in "
-                      "metres at equal scale. The paper: dominant pedestrians take more direct "
-                      "paths and pass through groups; submissive ones are diverted around them."});
+    add_copied_figure(
+        doc, in.run / "set" / "analysis" / ("trajectories_" + code + ".png"), report,
+        "trajectories_" + code + ".png",
+        name +
+            ": top-down paths of the highlighted agent in every variant, coloured from "
+            "blue (least dominant under the paper's PDM) to red (most dominant), the "
+            "reference run in grey, walls black, S start and G goal; both axes in "
+            "metres at equal scale. The paper: dominant pedestrians take more direct "
+            "paths and pass through groups; submissive ones are diverted around them.");
   }
 }
 
@@ -319,15 +327,12 @@ void exit_section(Document& doc, const Inputs& in, const fs::path& report) {
                       "opposite of the paper (docs/scenarios.md: exit times over crowd seeds)."));
   }
   doc.table(t);
-  const fs::path src = in.run / "set" / "analysis" / "exit_times.png";
-  if (fs::exists(src)) {
-    copy_file_atomic(src, report / "figures" / "exit_times.png");
-    doc.image({"figures/exit_times.png",
-               "Narrow exit: exit time of the highlighted agent (vertical axis, s) against its "
-               "PDM dominance (horizontal axis, paper's D . x), one point per variant, the "
-               "reference marked; the line joins the most submissive and most dominant "
-               "variants."});
-  }
+  add_copied_figure(
+      doc, in.run / "set" / "analysis" / "exit_times.png", report, "exit_times.png",
+      "Narrow exit: exit time of the highlighted agent (vertical axis, s) against its "
+      "PDM dominance (horizontal axis, paper's D . x), one point per variant, the "
+      "reference marked; the line joins the most submissive and most dominant "
+      "variants.");
 }
 
 void reliability_section(Document& doc, const Inputs& in) {
@@ -380,14 +385,11 @@ void identify_section(Document& doc, const Inputs& in, const fs::path& report) {
       " / " + fx(q[3].get<double>()) + " / " + fx(q[4].get<double>()) +
       ". The timing table in the paper's layout (wall-clock) is on the timing page. "
       "Per-pedestrian estimates: tables/eth_pedestrians.csv.");
-  const fs::path png = in.run / "identify" / "out" / "tracks.png";
-  if (fs::exists(png)) {
-    copy_file_atomic(png, report / "figures" / "eth_tracks.png");
-    doc.image({"figures/eth_tracks.png",
-               "ETH sequence, top view (metres, world frame of the annotation): every track "
-               "coloured by the pedestrian's estimated dominance at each frame (blue submissive, "
-               "red dominant)."});
-  }
+  add_copied_figure(
+      doc, in.run / "identify" / "out" / "tracks.png", report, "eth_tracks.png",
+      "ETH sequence, top view (metres, world frame of the annotation): every track "
+      "coloured by the pedestrian's estimated dominance at each frame (blue submissive, "
+      "red dominant).");
 }
 
 void navigation_section(Document& doc, const Inputs& in) {

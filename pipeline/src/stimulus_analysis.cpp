@@ -77,28 +77,20 @@ void write_chart(const Chart& chart, const fs::path& stem, std::vector<fs::path>
   files.push_back(stem.string() + ".svg");
 }
 
-Chart trajectory_chart(const std::vector<VariantRun>& runs) {
-  Chart chart;
-  chart.x_label = "x (m)";
-  chart.y_label = "y (m)";
-  chart.width_px = 900;
-  chart.height_px = 700;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& r : runs)
-    if (r.entry->role == study::VideoRole::question) {
-      lo = std::min(lo, r.dominance);
-      hi = std::max(hi, r.dominance);
-    }
+/// The extent of everything drawn, in metres.
+struct Extent {
   double x0 = 1e18, x1 = -1e18, y0 = 1e18, y1 = -1e18;
-  auto extend = [&](double x, double y) {
+  void add(double x, double y) {
     x0 = std::min(x0, x);
     x1 = std::max(x1, x);
     y0 = std::min(y0, y);
     y1 = std::max(y1, y);
-  };
-  const auto& base = runs.front().scenario;
+  }
+};
+
+void add_walls(Chart& chart, const scenarios::Scenario& scenario, Extent& extent) {
   bool walls_labelled = false;
-  for (const auto& o : base.obstacles) {
+  for (const auto& o : scenario.obstacles) {
     Series w;
     w.label = walls_labelled ? "" : "walls";
     walls_labelled = true;
@@ -107,7 +99,7 @@ Chart trajectory_chart(const std::vector<VariantRun>& runs) {
     for (auto p : o.vertices) {
       w.x.push_back(p.x);
       w.y.push_back(p.y);
-      extend(p.x, p.y);
+      extent.add(p.x, p.y);
     }
     if (o.vertices.size() > 2) {
       w.x.push_back(o.vertices.front().x);
@@ -115,6 +107,16 @@ Chart trajectory_chart(const std::vector<VariantRun>& runs) {
     }
     chart.series.push_back(std::move(w));
   }
+}
+
+/// The highlighted agent's path in every variant, coloured by its dominance among the questions.
+void add_variant_paths(Chart& chart, const std::vector<VariantRun>& runs, Extent& extent) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& r : runs)
+    if (r.entry->role == study::VideoRole::question) {
+      lo = std::min(lo, r.dominance);
+      hi = std::max(hi, r.dominance);
+    }
   const auto [dom, sub] = extremes(runs);
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
@@ -130,32 +132,102 @@ Chart trajectory_chart(const std::vector<VariantRun>& runs) {
       const auto p = t.position(f, r.scenario.highlighted);
       s.x.push_back(p.x);
       s.y.push_back(p.y);
-      extend(p.x, p.y);
+      extent.add(p.x, p.y);
     }
     chart.series.push_back(std::move(s));
   }
-  const auto& h = base.highlighted_agent();
+}
+
+void add_start_and_goal(Chart& chart, const scenarios::Scenario& scenario, Extent& extent) {
+  const auto& h = scenario.highlighted_agent();
   Series start{"S (start)", SeriesKind::points, {h.start.x}, {h.start.y}, {}, {}, Color{0, 0.6, 0}};
-  extend(h.start.x, h.start.y);
+  extent.add(h.start.x, h.start.y);
   chart.series.push_back(start);
   if (h.goal) {
     Series goal{"G (goal)", SeriesKind::points, {h.goal->x}, {h.goal->y}, {},
                 {},         Color{0.9, 0.6, 0}};
-    extend(h.goal->x, h.goal->y);
+    extent.add(h.goal->x, h.goal->y);
     chart.series.push_back(goal);
   }
-  // Equal metres per pixel on both axes (approximately: the plot area is the image less margins).
+}
+
+/// Equal metres per pixel on both axes (approximately: the plot area is the image less margins).
+void set_equal_scale(Chart& chart, const Extent& e) {
   const double margin = 1.0, aspect = (chart.height_px - 110.0) / (chart.width_px - 130.0);
-  double w = x1 - x0 + 2 * margin, hgt = y1 - y0 + 2 * margin;
+  double w = e.x1 - e.x0 + 2 * margin, hgt = e.y1 - e.y0 + 2 * margin;
   if (hgt / w < aspect)
     hgt = w * aspect;
   else
     w = hgt / aspect;
-  const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+  const double cx = 0.5 * (e.x0 + e.x1), cy = 0.5 * (e.y0 + e.y1);
   chart.x_min = cx - w / 2;
   chart.x_max = cx + w / 2;
   chart.y_min = cy - hgt / 2;
   chart.y_max = cy + hgt / 2;
+}
+
+Chart trajectory_chart(const std::vector<VariantRun>& runs) {
+  Chart chart;
+  chart.x_label = "x (m)";
+  chart.y_label = "y (m)";
+  chart.width_px = 900;
+  chart.height_px = 700;
+  Extent extent;
+  add_walls(chart, runs.front().scenario, extent);
+  add_variant_paths(chart, runs, extent);
+  add_start_and_goal(chart, runs.front().scenario, extent);
+  set_equal_scale(chart, extent);
+  return chart;
+}
+
+/// Exit time against dominance for the narrow exit: exit_times.csv and the chart's series.
+Chart exit_time_chart(const std::vector<VariantRun>& runs, const fs::path& dir,
+                      StimulusAnalysis& out) {
+  std::ostringstream csv;
+  csv << "id,role,dominance,exit_time_s,arrival_time_s\n";
+  Series q{"question variants", SeriesKind::points, {}, {}, {}, {}, Color{0.2, 0.2, 0.8}};
+  Series ref{"reference (defaults)", SeriesKind::points, {}, {}, {}, {}, Color{0.5, 0.5, 0.5}};
+  for (const auto& r : runs) {
+    const auto& s = r.run.summary;
+    const bool is_ref = r.entry->role == study::VideoRole::reference;
+    out.exit_times.push_back({r.entry->id, is_ref, r.dominance, s.highlighted_exit_time_s});
+    csv << r.entry->id << ',' << study::to_string(r.entry->role) << ','
+        << format_double(r.dominance) << ','
+        << (s.highlighted_exit_time_s ? format_double(*s.highlighted_exit_time_s) : "") << ','
+        << (s.highlighted_arrival_time_s ? format_double(*s.highlighted_arrival_time_s) : "")
+        << '\n';
+    if (!s.highlighted_exit_time_s) continue;
+    (is_ref ? ref : q).x.push_back(r.dominance);
+    (is_ref ? ref : q).y.push_back(*s.highlighted_exit_time_s);
+  }
+  write_file_atomic(dir / "exit_times.csv", csv.str());
+  out.files.push_back(dir / "exit_times.csv");
+
+  Chart chart;
+  chart.x_label = "PDM dominance d (paper model, D \u00b7 x)";
+  chart.y_label = "exit time of the highlighted agent (s)";
+  const auto [dom, sub] = extremes(runs);
+  if (dom < runs.size()) {
+    out.most_dominant_id = runs[dom].entry->id;
+    out.most_submissive_id = runs[sub].entry->id;
+    const auto td = runs[dom].run.summary.highlighted_exit_time_s;
+    const auto ts = runs[sub].run.summary.highlighted_exit_time_s;
+    if (td && ts && *ts > 0) {
+      out.exit_ratio = *td / *ts;
+      Series ends{"most dominant / most submissive: " + fixed(*td, 2) + " s / " + fixed(*ts, 2) +
+                      " s = " + fixed(*out.exit_ratio, 2) + " (" +
+                      fixed(100.0 * (1.0 - *out.exit_ratio), 0) + " % sooner)",
+                  SeriesKind::line,
+                  {runs[sub].dominance, runs[dom].dominance},
+                  {*ts, *td},
+                  {},
+                  {},
+                  Color{0.85, 0.2, 0.2}};
+      chart.series.push_back(std::move(ends));
+    }
+  }
+  chart.series.push_back(std::move(q));
+  if (!ref.x.empty()) chart.series.push_back(std::move(ref));
   return chart;
 }
 
@@ -171,52 +243,7 @@ StimulusAnalysis analyse_stimuli(const fs::path& set_dir, const AnalysisOptions&
 
   if (has("narrow_exit")) {
     const auto runs = run_variants(m, "narrow_exit", options);
-    std::ostringstream csv;
-    csv << "id,role,dominance,exit_time_s,arrival_time_s\n";
-    Series q{"question variants", SeriesKind::points, {}, {}, {}, {}, Color{0.2, 0.2, 0.8}};
-    Series ref{"reference (defaults)", SeriesKind::points, {}, {}, {}, {}, Color{0.5, 0.5, 0.5}};
-    for (const auto& r : runs) {
-      const auto& s = r.run.summary;
-      const bool is_ref = r.entry->role == study::VideoRole::reference;
-      out.exit_times.push_back({r.entry->id, is_ref, r.dominance, s.highlighted_exit_time_s});
-      csv << r.entry->id << ',' << study::to_string(r.entry->role) << ','
-          << format_double(r.dominance) << ','
-          << (s.highlighted_exit_time_s ? format_double(*s.highlighted_exit_time_s) : "") << ','
-          << (s.highlighted_arrival_time_s ? format_double(*s.highlighted_arrival_time_s) : "")
-          << '\n';
-      if (!s.highlighted_exit_time_s) continue;
-      (is_ref ? ref : q).x.push_back(r.dominance);
-      (is_ref ? ref : q).y.push_back(*s.highlighted_exit_time_s);
-    }
-    write_file_atomic(dir / "exit_times.csv", csv.str());
-    out.files.push_back(dir / "exit_times.csv");
-
-    Chart chart;
-    chart.x_label = "PDM dominance d (paper model, D \u00b7 x)";
-    chart.y_label = "exit time of the highlighted agent (s)";
-    const auto [dom, sub] = extremes(runs);
-    if (dom < runs.size()) {
-      out.most_dominant_id = runs[dom].entry->id;
-      out.most_submissive_id = runs[sub].entry->id;
-      const auto td = runs[dom].run.summary.highlighted_exit_time_s;
-      const auto ts = runs[sub].run.summary.highlighted_exit_time_s;
-      if (td && ts && *ts > 0) {
-        out.exit_ratio = *td / *ts;
-        Series ends{"most dominant / most submissive: " + fixed(*td, 2) + " s / " + fixed(*ts, 2) +
-                        " s = " + fixed(*out.exit_ratio, 2) + " (" +
-                        fixed(100.0 * (1.0 - *out.exit_ratio), 0) + " % sooner)",
-                    SeriesKind::line,
-                    {runs[sub].dominance, runs[dom].dominance},
-                    {*ts, *td},
-                    {},
-                    {},
-                    Color{0.85, 0.2, 0.2}};
-        chart.series.push_back(std::move(ends));
-      }
-    }
-    chart.series.push_back(std::move(q));
-    if (!ref.x.empty()) chart.series.push_back(std::move(ref));
-    write_chart(chart, dir / "exit_times", out.files);
+    write_chart(exit_time_chart(runs, dir, out), dir / "exit_times", out.files);
     write_chart(trajectory_chart(runs), dir / "trajectories_NE", out.files);
   }
   if (has("standing_group")) {

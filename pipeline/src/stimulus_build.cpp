@@ -218,81 +218,131 @@ scenarios::Scenario entry_scenario(const study::ManifestEntry& entry,
   return s;
 }
 
-StimulusBuildSummary build_stimuli(const StimulusBuildOptions& o) {
-  const auto t0 = Clock::now();
-  check_options(o);
-  const study::Manifest manifest = study::read_manifest(o.set_dir / "manifest.json");
-  const fs::path& set = o.set_dir;
-  for (const char* sub : {"videos", "trajectories", "shards"})
-    ensure_writable_directory(set / sub);
+namespace {
 
-  const renderer::Character character = o.settings.character.empty()
-                                            ? renderer::Character::load_default()
-                                            : renderer::Character::load(o.settings.character);
-  const std::string character_sha = sha256_file(
-      o.settings.character.empty() ? renderer::Character::default_path() : o.settings.character);
-  const std::string render_json = render_settings_json(o.settings, character_sha, o.overrides);
-  const int jobs =
-      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  // Several renderers at once: one llvmpipe rasteriser thread each (docs/stimuli.md).
-  // llvmpipe reads this once per process; frames are identical for any value.
-  if (jobs > 1) ::setenv("LP_NUM_THREADS", "1", 0);
+/// One build of a shard: the options, the character, the shard's records and the summary, shared
+/// by the phases below (plan -> per scenario: reference sequence, then render and encode every
+/// entry in parallel -> record).
+struct ShardBuild {
+  ShardBuild(const StimulusBuildOptions& options, const study::Manifest& set_manifest,
+             const renderer::Character& set_character, std::string settings_json,
+             std::string shard_id)
+      : o(options),
+        manifest(set_manifest),
+        character(set_character),
+        render_json(std::move(settings_json)),
+        shard(std::move(shard_id)) {}
 
-  StimulusBuildSummary summary;
-  const std::string shard = shard_name(o.shard_index, o.shard_count);
-  summary.shard_file = set / "shards" / (shard + ".json");
+  const StimulusBuildOptions& o;
+  const study::Manifest& manifest;
+  const renderer::Character& character;
+  std::string render_json;
+  std::string shard;
   Records records;
-  if (fs::exists(summary.shard_file)) records = read_shard_file(summary.shard_file);
-  std::mutex records_mutex;
+  std::mutex records_mutex, summary_mutex;
+  StimulusBuildSummary summary;
+  std::optional<Progress> progress;
 
-  // Which entries of this shard need building; an output counts as done when its file has the
-  // hash recorded (manifest or shard file) under the same render settings.
-  std::vector<const study::ManifestEntry*> todo;
-  for (std::size_t i = 0; i < manifest.entries.size(); ++i) {
-    if (static_cast<int>(i % o.shard_count) != o.shard_index - 1) continue;
-    const auto& e = manifest.entries[i];
-    ++summary.entries;
-    std::optional<Record> known;
-    if (auto it = records.find(e.id); it != records.end())
-      known = it->second;
-    else if (e.video_sha256 && e.render_json)
-      known = Record{*e.video_sha256, *e.render_json};
-    if (known && known->render_json == render_json && output_matches(set, e, *known)) {
-      ++summary.skipped;
-      records[e.id] = *known;
-      continue;
+  const fs::path& set() const { return o.set_dir; }
+
+  /// Which entries of this shard need building; an output counts as done when its file has the
+  /// hash recorded (manifest or shard file) under the same render settings.
+  std::vector<const study::ManifestEntry*> plan() {
+    std::vector<const study::ManifestEntry*> todo;
+    for (std::size_t i = 0; i < manifest.entries.size(); ++i) {
+      if (static_cast<int>(i % o.shard_count) != o.shard_index - 1) continue;
+      const auto& e = manifest.entries[i];
+      ++summary.entries;
+      std::optional<Record> known;
+      if (auto it = records.find(e.id); it != records.end())
+        known = it->second;
+      else if (e.video_sha256 && e.render_json)
+        known = Record{*e.video_sha256, *e.render_json};
+      if (known && known->render_json == render_json && output_matches(set(), e, *known)) {
+        ++summary.skipped;
+        records[e.id] = *known;
+        continue;
+      }
+      records.erase(e.id);
+      todo.push_back(&e);
     }
-    records.erase(e.id);
-    todo.push_back(&e);
+    return todo;
   }
 
-  Progress progress("stimuli", static_cast<long>(todo.size()));
-  progress.set_unit_name("frames");
-  auto record_done = [&](const study::ManifestEntry& e, long frames) {
-    const std::string hash = sha256_file(set / e.video);
+  void record_done(const study::ManifestEntry& e, long frames) {
+    const std::string hash = sha256_file(set() / e.video);
     {
       std::lock_guard lock(records_mutex);
       records[e.id] = {hash, render_json};
       write_shard_file(summary.shard_file, shard, records);
     }
-    progress.advance(1, static_cast<double>(frames));
-  };
+    progress->advance(1, static_cast<double>(frames));
+  }
 
-  for (const std::string& scenario_id : manifest.scenarios()) {
+  /// The scenario's reference entry (or, in a set without one, the defaults).
+  study::ManifestEntry reference_entry(const std::string& scenario_id,
+                                       const study::ManifestEntry& first) const {
+    for (const auto& e : manifest.entries)
+      if (e.scenario == scenario_id && e.role == study::VideoRole::reference) return e;
+    study::ManifestEntry fallback = first;
+    fallback.parameters = default_motion_parameters();
+    return fallback;
+  }
+
+  /// The reference video: the cached sequence encoded alone (and its frames as PNG).
+  void encode_reference(const study::ManifestEntry& e, const scenarios::Scenario& scenario,
+                        const scenarios::RunResult& run, const renderer::FrameSequence& frames) {
+    scenarios::write_trajectory_csv(set() / e.trajectory, scenario, run);
+    const auto enc_t0 = Clock::now();
+    const auto s = renderer::encode_sequence(frames, o.settings, set() / e.video);
+    {
+      std::lock_guard lock(summary_mutex);
+      summary.reference_encode_s += seconds_since(enc_t0);
+      summary.reference_encoded_frames += static_cast<long>(s.frame_count);
+    }
+    if (o.frames) {
+      const fs::path frames_dir = set() / "frames" / e.id;
+      fs::create_directories(frames_dir);
+      for (std::size_t f = 0; f < frames.size(); ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05zu.png", f);
+        renderer::write_png(frames_dir / name, frames.frames[f]);
+      }
+    }
+    record_done(e, 0);
+  }
+
+  /// A question video: simulated, rendered beside the cached reference half and encoded.
+  void render_question(const study::ManifestEntry& e, const renderer::FrameSequence& reference) {
+    const auto scenario = entry_scenario(e, o.overrides, o.scenario_dir);
+    const auto run = scenarios::run_scenario(scenario);
+    scenarios::write_trajectory_csv(set() / e.trajectory, scenario, run);
+    renderer::StimulusOptions so;
+    so.character = &character;
+    so.progress = false;
+    if (o.frames) {
+      const fs::path frames_dir = set() / "frames" / e.id;
+      fs::create_directories(frames_dir);
+      so.frames_dir = frames_dir;
+    }
+    const auto s = renderer::render_stimulus(render_scene_for(scenario), run.trajectory, reference,
+                                             o.settings, set() / e.video, so);
+    {
+      std::lock_guard lock(summary_mutex);
+      summary.frames_rendered += static_cast<long>(s.frame_count);
+    }
+    record_done(e, static_cast<long>(s.frame_count));
+  }
+
+  /// Every entry of `todo` in one scenario: the reference sequence once, then the videos.
+  void build_scenario(const std::string& scenario_id,
+                      const std::vector<const study::ManifestEntry*>& todo, int jobs) {
     std::vector<const study::ManifestEntry*> mine;
     for (const auto* e : todo)
       if (e->scenario == scenario_id) mine.push_back(e);
-    if (mine.empty()) continue;
-    const study::ManifestEntry* ref_entry = nullptr;
-    for (const auto& e : manifest.entries)
-      if (e.scenario == scenario_id && e.role == study::VideoRole::reference) ref_entry = &e;
-    study::ManifestEntry fallback;  // a set without a reference entry: the defaults
-    if (!ref_entry) {
-      fallback = *mine.front();
-      fallback.parameters = default_motion_parameters();
-      ref_entry = &fallback;
-    }
-    const auto ref_scenario = entry_scenario(*ref_entry, o.overrides, o.scenario_dir);
+    if (mine.empty()) return;
+    const auto ref_scenario =
+        entry_scenario(reference_entry(scenario_id, *mine.front()), o.overrides, o.scenario_dir);
     const auto ref_run = scenarios::run_scenario(ref_scenario);
     const auto ref_t0 = Clock::now();
     const renderer::FrameSequence reference = renderer::render_sequence(
@@ -300,65 +350,66 @@ StimulusBuildSummary build_stimuli(const StimulusBuildOptions& o) {
     summary.reference_render_s += seconds_since(ref_t0);
     summary.reference_frames += static_cast<long>(reference.size());
     summary.frames_rendered += static_cast<long>(reference.size());
-    progress.advance(0, static_cast<double>(reference.size()));
+    progress->advance(0, static_cast<double>(reference.size()));
 
     std::vector<std::function<void()>> tasks;
-    std::mutex summary_mutex;
-    for (const auto* e : mine) {
+    for (const auto* e : mine)
       tasks.emplace_back([&, e] {
-        const fs::path frames_dir = set / "frames" / e->id;
-        if (e->role == study::VideoRole::reference) {
-          scenarios::write_trajectory_csv(set / e->trajectory, ref_scenario, ref_run);
-          const auto enc_t0 = Clock::now();
-          const auto s = renderer::encode_sequence(reference, o.settings, set / e->video);
-          {
-            std::lock_guard lock(summary_mutex);
-            summary.reference_encode_s += seconds_since(enc_t0);
-            summary.reference_encoded_frames += static_cast<long>(s.frame_count);
-          }
-          if (o.frames) fs::create_directories(frames_dir);
-          if (o.frames)
-            for (std::size_t f = 0; f < reference.size(); ++f) {
-              char name[32];
-              std::snprintf(name, sizeof name, "frame_%05zu.png", f);
-              renderer::write_png(frames_dir / name, reference.frames[f]);
-            }
-          record_done(*e, 0);
-          return;
-        }
-        const auto scenario = entry_scenario(*e, o.overrides, o.scenario_dir);
-        const auto run = scenarios::run_scenario(scenario);
-        scenarios::write_trajectory_csv(set / e->trajectory, scenario, run);
-        renderer::StimulusOptions so;
-        so.character = &character;
-        so.progress = false;
-        if (o.frames) {
-          fs::create_directories(frames_dir);
-          so.frames_dir = frames_dir;
-        }
-        const auto s = renderer::render_stimulus(render_scene_for(scenario), run.trajectory,
-                                                 reference, o.settings, set / e->video, so);
-        {
-          std::lock_guard lock(summary_mutex);
-          summary.frames_rendered += static_cast<long>(s.frame_count);
-        }
-        record_done(*e, static_cast<long>(s.frame_count));
+        if (e->role == study::VideoRole::reference)
+          encode_reference(*e, ref_scenario, ref_run, reference);
+        else
+          render_question(*e, reference);
       });
-    }
     run_parallel(tasks, jobs);
     summary.built += mine.size();
   }
-  // A shard file exists even when nothing was left to build (the merge looks for it).
-  write_shard_file(summary.shard_file, shard, records);
-  progress.finish();
+};
 
+int build_jobs(const StimulusBuildOptions& o) {
+  const int jobs =
+      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  // Several renderers at once: one llvmpipe rasteriser thread each (docs/stimuli.md).
+  // llvmpipe reads this once per process; frames are identical for any value.
+  if (jobs > 1) ::setenv("LP_NUM_THREADS", "1", 0);
+  return jobs;
+}
+
+}  // namespace
+
+StimulusBuildSummary build_stimuli(const StimulusBuildOptions& o) {
+  const auto t0 = Clock::now();
+  check_options(o);
+  const study::Manifest manifest = study::read_manifest(o.set_dir / "manifest.json");
+  for (const char* sub : {"videos", "trajectories", "shards"})
+    ensure_writable_directory(o.set_dir / sub);
+  const renderer::Character character = o.settings.character.empty()
+                                            ? renderer::Character::load_default()
+                                            : renderer::Character::load(o.settings.character);
+  const std::string character_sha = sha256_file(
+      o.settings.character.empty() ? renderer::Character::default_path() : o.settings.character);
+  const int jobs = build_jobs(o);
+
+  ShardBuild b(o, manifest, character, render_settings_json(o.settings, character_sha, o.overrides),
+               shard_name(o.shard_index, o.shard_count));
+  b.summary.shard_file = o.set_dir / "shards" / (b.shard + ".json");
+  if (fs::exists(b.summary.shard_file)) b.records = read_shard_file(b.summary.shard_file);
+  const auto todo = b.plan();
+  b.progress.emplace("stimuli", static_cast<long>(todo.size()));
+  b.progress->set_unit_name("frames");
+  for (const std::string& scenario_id : manifest.scenarios())
+    b.build_scenario(scenario_id, todo, jobs);
+  // A shard file exists even when nothing was left to build (the merge looks for it).
+  write_shard_file(b.summary.shard_file, b.shard, b.records);
+  b.progress->finish();
+
+  StimulusBuildSummary summary = std::move(b.summary);
   if (o.shard_count == 1) {
-    merge_stimuli(set);
+    merge_stimuli(o.set_dir);
     summary.merged = true;
     if (o.analyse) {
       AnalysisOptions ao;
       ao.scenario_dir = o.scenario_dir;
-      summary.analysis = analyse_stimuli(set, ao);
+      summary.analysis = analyse_stimuli(o.set_dir, ao);
     }
   }
   summary.wall_s = seconds_since(t0);

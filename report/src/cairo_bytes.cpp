@@ -1,8 +1,12 @@
 #include "cairo_bytes.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <map>
 #include <regex>
+
+#include "pdm/common/error.h"
 
 namespace pdm::report::detail {
 
@@ -29,6 +33,35 @@ std::string normalise_svg_ids(const std::string& svg) {
   }
   out.append(svg, last, std::string::npos);
   return out;
+}
+
+std::string png_bytes(cairo_surface_t* surface) {
+  std::string png;
+  const auto status = cairo_surface_write_to_png_stream(surface, append_to_string, &png);
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw RuntimeError(std::string("cairo PNG: ") + cairo_status_to_string(status));
+  return png;
+}
+
+double nice_step(double span, int target) {
+  const double raw = span / std::max(1, target);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (raw <= m * mag) return m * mag;
+  return 10 * mag;
+}
+
+void draw_text(cairo_t* cr, const std::string& s, double x, double y, double size, double align_x,
+               double align_y, double angle) {
+  cairo_save(cr);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_move_to(cr, x, y);
+  cairo_rotate(cr, angle);
+  cairo_rel_move_to(cr, -e.x_bearing - align_x * e.width, -e.y_bearing - align_y * e.height);
+  cairo_show_text(cr, s.c_str());
+  cairo_restore(cr);
 }
 
 }  // namespace pdm::report::detail

@@ -23,34 +23,39 @@ ComparedModel compared_ols(const FitResult& fit, const LoocvResult& cv) {
   return m;
 }
 
-ComparedModel compared_mixed(const MixedFit& fit, const RaterLoocv& cv) {
+namespace {
+
+/// What the rater-aware fits share: their coefficients, LOOCV and optimiser figures.
+template <typename RaterFit>
+ComparedModel compared_rater_model(std::string kind, const RaterFit& fit, const RaterLoocv& cv) {
   ComparedModel m;
-  m.kind = "mixed";
+  m.kind = std::move(kind);
   m.coefficients = fit.coefficients;
-  m.variances = fit.variances;
   m.loocv_mae = cv.mae;
   m.loocv_rmse = cv.rmse;
-  m.interval = "t, " + format_fixed(fit.df, 0) + " df (videos - fixed effects)";
   m.evaluations = fit.evaluations;
   m.gradient_norm = fit.gradient_norm;
   return m;
 }
 
+}  // namespace
+
+ComparedModel compared_mixed(const MixedFit& fit, const RaterLoocv& cv) {
+  ComparedModel m = compared_rater_model("mixed", fit, cv);
+  m.variances = fit.variances;
+  m.interval = "t, " + format_fixed(fit.df, 0) + " df (videos - fixed effects)";
+  return m;
+}
+
 ComparedModel compared_ordinal(const OrdinalFit& fit, const RaterLoocv& cv) {
-  ComparedModel m;
-  m.kind = "ordinal";
-  m.coefficients = fit.coefficients;
+  ComparedModel m = compared_rater_model("ordinal", fit, cv);
   m.implied_slopes = fit.implied_slopes;
   m.thresholds = fit.thresholds;
   const double logistic_var = M_PI * M_PI / 3.0;
   m.variances = {fit.rater,
                  {"answer (logistic)", fit.observations, logistic_var, std::sqrt(logistic_var),
                   1.0 - fit.rater.share}};
-  m.loocv_mae = cv.mae;
-  m.loocv_rmse = cv.rmse;
   m.interval = "Wald, normal";
-  m.evaluations = fit.evaluations;
-  m.gradient_norm = fit.gradient_norm;
   return m;
 }
 

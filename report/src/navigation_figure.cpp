@@ -35,19 +35,7 @@ void set(cairo_t* cr, Color c, double alpha = 1.0) {
   cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
 }
 
-/// Text anchored at (x, y): align 0 = left/top, 0.5 = centre, 1 = right/bottom.
-void text(cairo_t* cr, const std::string& s, double x, double y, double size, double align_x,
-          double align_y, double angle = 0) {
-  cairo_save(cr);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x, y);
-  cairo_rotate(cr, angle);
-  cairo_rel_move_to(cr, -e.x_bearing - align_x * e.width, -e.y_bearing - align_y * e.height);
-  cairo_show_text(cr, s.c_str());
-  cairo_restore(cr);
-}
+using detail::draw_text;
 
 /// Splits `s` into lines no wider than `width_px` at `size`.
 std::vector<std::string> wrap(cairo_t* cr, const std::string& s, double size, double width_px) {
@@ -76,13 +64,7 @@ std::vector<std::string> wrap(cairo_t* cr, const std::string& s, double size, do
   return lines;
 }
 
-double nice_step(double span, int target) {
-  const double raw = span / std::max(1, target);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (raw <= m * mag) return m * mag;
-  return 10 * mag;
-}
+using detail::nice_step;
 
 struct Bounds {
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
@@ -122,7 +104,7 @@ class Panel {
       cairo_line_to(cr_, std::round(px(x)) + 0.5, bottom_px());
       cairo_stroke(cr_);
       set(cr_, {0.2, 0.2, 0.2});
-      if (x_ticks) text(cr_, label(x), px(x), bottom_px() + 5, 11, 0.5, 0.0);
+      if (x_ticks) draw_text(cr_, label(x), px(x), bottom_px() + 5, 11, 0.5, 0.0);
     }
     for (double y = std::ceil(b_.y0 / step) * step; y <= b_.y1 + 1e-9; y += step) {
       set(cr_, {0.9, 0.9, 0.9});
@@ -130,14 +112,14 @@ class Panel {
       cairo_line_to(cr_, left_ + width_px(), std::round(py(y)) + 0.5);
       cairo_stroke(cr_);
       set(cr_, {0.2, 0.2, 0.2});
-      text(cr_, label(y), left_ - 5, py(y), 11, 1.0, 0.5);
+      draw_text(cr_, label(y), left_ - 5, py(y), 11, 1.0, 0.5);
     }
     set(cr_, {0.2, 0.2, 0.2});
     cairo_rectangle(cr_, left_ + 0.5, top_ + 0.5, width_px(), height_px());
     cairo_stroke(cr_);
     if (!x_label.empty())
-      text(cr_, x_label, left_ + 0.5 * width_px(), bottom_px() + 22, 13, 0.5, 0);
-    text(cr_, y_label, left_ - 40, top_ + 0.5 * height_px(), 13, 0.5, 0.0, -kPi / 2);
+      draw_text(cr_, x_label, left_ + 0.5 * width_px(), bottom_px() + 22, 13, 0.5, 0);
+    draw_text(cr_, y_label, left_ - 40, top_ + 0.5 * height_px(), 13, 0.5, 0.0, -kPi / 2);
   }
 
   void clip() {
@@ -183,16 +165,16 @@ void colour_bar(cairo_t* cr, double x, double top, double height) {
     cairo_move_to(cr, x + 16, y);
     cairo_line_to(cr, x + 20, y);
     cairo_stroke(cr);
-    text(cr, format_fixed(d, 2), x + 23, y, 11, 0.0, 0.5);
+    draw_text(cr, format_fixed(d, 2), x + 23, y, 11, 0.0, 0.5);
   }
-  text(cr, "dominance d (0 submissive, 1 dominant)", x + 56, top + 0.5 * height, 13, 0.5, 0.0,
-       -kPi / 2);
+  draw_text(cr, "dominance d (0 submissive, 1 dominant)", x + 56, top + 0.5 * height, 13, 0.5, 0.0,
+            -kPi / 2);
 }
 
 void draw_caption(cairo_t* cr, const std::vector<std::string>& lines, double x, double y) {
   set(cr, {0.1, 0.1, 0.1});
   for (std::size_t i = 0; i < lines.size(); ++i)
-    text(cr, lines[i], x, y + 16.0 * static_cast<double>(i), 12, 0.0, 0.0);
+    draw_text(cr, lines[i], x, y + 16.0 * static_cast<double>(i), 12, 0.0, 0.0);
 }
 
 /// Runs `paint(cr)` on a surface of the given format and returns the bytes.
@@ -210,17 +192,17 @@ std::string render(ImageFormat format, int width_px, int height_px,
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   paint(cr);
   cairo_destroy(cr);
-  cairo_status_t status = CAIRO_STATUS_SUCCESS;
   if (format == ImageFormat::png) {
-    status = cairo_surface_write_to_png_stream(surface, detail::append_to_string, &bytes);
-  } else {
-    cairo_surface_finish(surface);
-    status = cairo_surface_status(surface);
+    bytes = detail::png_bytes(surface);
+    cairo_surface_destroy(surface);
+    return bytes;
   }
+  cairo_surface_finish(surface);
+  const cairo_status_t status = cairo_surface_status(surface);
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS)
     throw RuntimeError(std::string("cairo: ") + cairo_status_to_string(status));
-  return format == ImageFormat::svg ? detail::normalise_svg_ids(bytes) : bytes;
+  return detail::normalise_svg_ids(bytes);
 }
 
 // ---------------------------------------------------------------------------------- crowd figure
@@ -235,6 +217,72 @@ double robot_dominance_at(const navigation::CrowdRun& run, int robot, double t, 
 
 constexpr int kCrowdWidthPx = 1000;
 constexpr double kCrowdLeftPx = 70, kCrowdRightPx = 140, kCrowdTopPx = 16;
+
+/// The caption's lines as drawn under a figure, measured on a scratch surface (to size the image).
+std::vector<std::string> caption_lines(const std::string& caption) {
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 10, 10);
+  cairo_t* scr = cairo_create(scratch);
+  cairo_select_font_face(scr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  auto lines = wrap(scr, caption, 12, kCrowdWidthPx - 40);
+  cairo_destroy(scr);
+  cairo_surface_destroy(scratch);
+  return lines;
+}
+
+void trace_path(cairo_t* cr, const Panel& panel, const navigation::CrowdRun& run, std::size_t i) {
+  for (std::size_t f = 0; f < run.frames.size(); ++f)
+    (f ? cairo_line_to : cairo_move_to)(cr, panel.px(run.frames[f][i][0]),
+                                        panel.py(run.frames[f][i][1]));
+}
+
+/// A robot's path: a black casing, then segment by segment in the robot's dominance at that time.
+void draw_robot_path(cairo_t* cr, const Panel& panel, const navigation::CrowdRun& run,
+                     std::size_t i, double d) {
+  trace_path(cr, panel, run, i);
+  set(cr, {0, 0, 0});
+  cairo_set_line_width(cr, 7);
+  cairo_stroke(cr);
+  int robot_index = 0;
+  for (std::size_t k = 0; k < i; ++k)
+    robot_index += run.is_robot[k] ? 1 : 0;
+  cairo_set_line_width(cr, 4.5);
+  for (std::size_t f = 1; f < run.frames.size(); ++f) {
+    const double t = run.frame_times_s[f];
+    set(cr, dominance_color(robot_dominance_at(run, robot_index, t, d)));
+    cairo_move_to(cr, panel.px(run.frames[f - 1][i][0]), panel.py(run.frames[f - 1][i][1]));
+    cairo_line_to(cr, panel.px(run.frames[f][i][0]), panel.py(run.frames[f][i][1]));
+    cairo_stroke(cr);
+  }
+}
+
+/// Agent i's path (coloured by its true dominance) with an open circle at the start and a filled
+/// one at the end.
+void draw_agent(cairo_t* cr, const Panel& panel, const navigation::CrowdRun& run, std::size_t i,
+                bool robot) {
+  const double d = i < run.agent_dominance.size() ? run.agent_dominance[i] : 0.5;
+  const auto& first = run.frames.front()[i];
+  const auto& last = run.frames.back()[i];
+  if (!robot) {
+    trace_path(cr, panel, run, i);
+    set(cr, dominance_color(d), 0.85);
+    cairo_set_line_width(cr, 2);
+    cairo_stroke(cr);
+  } else {
+    draw_robot_path(cr, panel, run, i, d);
+  }
+  const double r = robot ? 7 : 4.5;
+  set(cr, dominance_color(d));
+  cairo_set_line_width(cr, 1.5);
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, panel.px(first[0]), panel.py(first[1]), r, 0, 2 * kPi);
+  cairo_stroke(cr);
+  cairo_new_sub_path(cr);
+  cairo_arc(cr, panel.px(last[0]), panel.py(last[1]), r, 0, 2 * kPi);
+  cairo_fill_preserve(cr);
+  set(cr, {0, 0, 0});
+  cairo_set_line_width(cr, 1);
+  cairo_stroke(cr);
+}
 
 }  // namespace
 
@@ -281,13 +329,7 @@ std::string render_crowd_figure(const CrowdSummary& summary, ImageFormat format)
   const double left = kCrowdLeftPx + 0.5 * (plot_w - used_w);
   const double plot_h = (b.y1 - b.y0) * scale;
   const std::string caption = crowd_figure_caption(summary);
-  // Measure the caption once on a scratch surface to size the image.
-  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 10, 10);
-  cairo_t* scr = cairo_create(scratch);
-  cairo_select_font_face(scr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  const auto lines = wrap(scr, caption, 12, kCrowdWidthPx - 40);
-  cairo_destroy(scr);
-  cairo_surface_destroy(scratch);
+  const auto lines = caption_lines(caption);
   const int height = static_cast<int>(kCrowdTopPx + plot_h + 50 + 16.0 * lines.size() + 10);
 
   return render(format, kCrowdWidthPx, height, [&](cairo_t* cr) {
@@ -299,54 +341,11 @@ std::string render_crowd_figure(const CrowdSummary& summary, ImageFormat format)
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     const std::size_t n = run.frames.front().size();
-    const auto path = [&](std::size_t i) {
-      for (std::size_t f = 0; f < run.frames.size(); ++f)
-        (f ? cairo_line_to : cairo_move_to)(cr, panel.px(run.frames[f][i][0]),
-                                            panel.py(run.frames[f][i][1]));
-    };
     // Pedestrians first, robots on top.
     for (int pass = 0; pass < 2; ++pass)
       for (std::size_t i = 0; i < n; ++i) {
         const bool robot = i < run.is_robot.size() && run.is_robot[i];
-        if (robot != (pass == 1)) continue;
-        const double d = i < run.agent_dominance.size() ? run.agent_dominance[i] : 0.5;
-        const auto& first = run.frames.front()[i];
-        const auto& last = run.frames.back()[i];
-        if (!robot) {
-          path(i);
-          set(cr, dominance_color(d), 0.85);
-          cairo_set_line_width(cr, 2);
-          cairo_stroke(cr);
-        } else {
-          path(i);
-          set(cr, {0, 0, 0});
-          cairo_set_line_width(cr, 7);
-          cairo_stroke(cr);
-          int robot_index = 0;
-          for (std::size_t k = 0; k < i; ++k)
-            robot_index += run.is_robot[k] ? 1 : 0;
-          // Segment by segment, coloured by the robot's dominance at that time.
-          cairo_set_line_width(cr, 4.5);
-          for (std::size_t f = 1; f < run.frames.size(); ++f) {
-            const double t = run.frame_times_s[f];
-            set(cr, dominance_color(robot_dominance_at(run, robot_index, t, d)));
-            cairo_move_to(cr, panel.px(run.frames[f - 1][i][0]), panel.py(run.frames[f - 1][i][1]));
-            cairo_line_to(cr, panel.px(run.frames[f][i][0]), panel.py(run.frames[f][i][1]));
-            cairo_stroke(cr);
-          }
-        }
-        const double r = robot ? 7 : 4.5;
-        set(cr, dominance_color(d));
-        cairo_set_line_width(cr, 1.5);
-        cairo_new_sub_path(cr);
-        cairo_arc(cr, panel.px(first[0]), panel.py(first[1]), r, 0, 2 * kPi);
-        cairo_stroke(cr);
-        cairo_new_sub_path(cr);
-        cairo_arc(cr, panel.px(last[0]), panel.py(last[1]), r, 0, 2 * kPi);
-        cairo_fill_preserve(cr);
-        set(cr, {0, 0, 0});
-        cairo_set_line_width(cr, 1);
-        cairo_stroke(cr);
+        if (robot == (pass == 1)) draw_agent(cr, panel, run, i, robot);
       }
     panel.unclip();
     set(cr, {0, 0, 0});
@@ -354,7 +353,7 @@ std::string render_crowd_figure(const CrowdSummary& summary, ImageFormat format)
       if (i < run.is_robot.size() && run.is_robot[i]) {
         const auto& last = run.frames.back()[i];
         const double x = std::min(panel.px(last[0]) + 6, left + used_w - 40);
-        text(cr, "robot", x, panel.py(last[1]) - 9, 12, 0.0, 1.0);
+        draw_text(cr, "robot", x, panel.py(last[1]) - 9, 12, 0.0, 1.0);
       }
     colour_bar(cr, left + used_w + 18, kCrowdTopPx, plot_h);
     draw_caption(cr, lines, 20, kCrowdTopPx + plot_h + 46);
@@ -384,6 +383,81 @@ std::string case_line(const navigation::CrossingResult& r) {
   return s;
 }
 
+/// Road, centre line, stop line and zebra crossing of one panel.
+void draw_road(cairo_t* cr, const Panel& panel, const Bounds& b, const VehicleReport& report,
+               double scale) {
+  const auto& sc = report.scenario;
+  set(cr, {0.85, 0.85, 0.85});
+  cairo_rectangle(cr, panel.px(b.x0), panel.py(sc.road.half_width_m), panel.width_px(),
+                  2 * sc.road.half_width_m * scale);
+  cairo_fill(cr);
+  const double dash[] = {8, 6};
+  set(cr, {1, 1, 1});
+  cairo_set_line_width(cr, 2);
+  cairo_set_dash(cr, dash, 2, 0);
+  cairo_move_to(cr, panel.px(b.x0), panel.py(sc.road.lane_center_y_m + sc.road.lane_half_width_m));
+  cairo_line_to(cr, panel.px(b.x1), panel.py(sc.road.lane_center_y_m + sc.road.lane_half_width_m));
+  cairo_stroke(cr);
+  const double stop_x = sc.road.crossing_x_m - report.planner.stop_line_offset_m;
+  set(cr, {0.2, 0.2, 0.2});
+  cairo_move_to(cr, panel.px(stop_x), panel.py(-sc.road.half_width_m));
+  cairo_line_to(cr, panel.px(stop_x), panel.py(sc.road.half_width_m));
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+  set(cr, {1, 1, 1});
+  for (double y = -sc.road.half_width_m + 0.25; y < sc.road.half_width_m; y += 1.0) {
+    cairo_rectangle(cr, panel.px(sc.road.crossing_x_m - 1.0), panel.py(y + 0.5), 2.0 * scale,
+                    0.5 * scale);
+    cairo_fill(cr);
+  }
+}
+
+/// The vehicle's path and its footprint once per second, with the time above it.
+void draw_vehicle(cairo_t* cr, const Panel& panel, const navigation::CrossingResult& r,
+                  const VehicleReport& report, double scale) {
+  const auto& sc = report.scenario;
+  const Color orange{0.95, 0.6, 0.1};
+  set(cr, orange);
+  cairo_set_line_width(cr, 2);
+  for (std::size_t k = 0; k < r.trace.size(); ++k)
+    (k ? cairo_line_to : cairo_move_to)(cr, panel.px(r.trace[k].vehicle_x_m),
+                                        panel.py(r.trace[k].vehicle_y_m));
+  cairo_stroke(cr);
+  double next_t = 0.0;
+  for (const auto& s : r.trace) {
+    if (s.time_s + 1e-9 < next_t) continue;
+    next_t += 1.0;
+    cairo_save(cr);
+    cairo_translate(cr, panel.px(s.vehicle_x_m), panel.py(s.vehicle_y_m));
+    cairo_rotate(cr, -s.heading_rad);
+    cairo_rectangle(cr, -0.5 * sc.vehicle.length_m * scale, -0.5 * sc.vehicle.width_m * scale,
+                    sc.vehicle.length_m * scale, sc.vehicle.width_m * scale);
+    cairo_restore(cr);
+    set(cr, orange, 0.35);
+    cairo_fill_preserve(cr);
+    set(cr, {0.5, 0.3, 0.0});
+    cairo_set_line_width(cr, 1);
+    cairo_stroke(cr);
+    draw_text(cr, format_fixed(s.time_s, 0), panel.px(s.vehicle_x_m),
+              panel.py(s.vehicle_y_m + 0.5 * sc.vehicle.width_m) - 2, 9, 0.5, 1.0);
+  }
+}
+
+/// The pedestrian on the crossing every 0.5 s, coloured by dominance.
+void draw_pedestrian(cairo_t* cr, const Panel& panel, const navigation::CrossingResult& r,
+                     const VehicleReport& report) {
+  const auto& sc = report.scenario;
+  double next_t = 0.0;
+  for (const auto& s : r.trace) {
+    if (s.time_s + 1e-9 < next_t) continue;
+    next_t += 0.5;
+    set(cr, dominance_color(r.dominance));
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, panel.px(sc.road.crossing_x_m), panel.py(s.pedestrian_y_m), 3.5, 0, 2 * kPi);
+    cairo_fill(cr);
+  }
+}
+
 }  // namespace
 
 std::string crossing_figure_caption(const VehicleReport& report) {
@@ -410,86 +484,22 @@ std::string render_crossing_figure(const VehicleReport& report, ImageFormat form
   const double panel_h = (b.y1 - b.y0) * scale;
   const double gap = 62;
   const std::string caption = crossing_figure_caption(report);
-  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 10, 10);
-  cairo_t* scr = cairo_create(scratch);
-  cairo_select_font_face(scr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  const auto lines = wrap(scr, caption, 12, kCrowdWidthPx - 40);
-  cairo_destroy(scr);
-  cairo_surface_destroy(scratch);
+  const auto lines = caption_lines(caption);
   const double n = static_cast<double>(cases.size());
   const int height = static_cast<int>(kCrowdTopPx + 20 + n * (panel_h + gap) + 16.0 * lines.size());
-  const Color orange{0.95, 0.6, 0.1};
 
   return render(format, kCrowdWidthPx, height, [&](cairo_t* cr) {
     for (std::size_t c = 0; c < cases.size(); ++c) {
       const auto& r = cases[c];
       const double top = kCrowdTopPx + 20 + static_cast<double>(c) * (panel_h + gap);
       set(cr, {0.1, 0.1, 0.1});
-      text(cr, case_line(r), kCrowdLeftPx, top - 6, 12, 0.0, 1.0);
+      draw_text(cr, case_line(r), kCrowdLeftPx, top - 6, 12, 0.0, 1.0);
       Panel panel(cr, b, kCrowdLeftPx, top, scale);
       panel.frame(c + 1 == cases.size() ? "x along the road (m)" : "", "y (m)");
       panel.clip();
-      // Road, centre line, stop line and crossing.
-      set(cr, {0.85, 0.85, 0.85});
-      cairo_rectangle(cr, panel.px(b.x0), panel.py(sc.road.half_width_m), panel.width_px(),
-                      2 * sc.road.half_width_m * scale);
-      cairo_fill(cr);
-      const double dash[] = {8, 6};
-      set(cr, {1, 1, 1});
-      cairo_set_line_width(cr, 2);
-      cairo_set_dash(cr, dash, 2, 0);
-      cairo_move_to(cr, panel.px(b.x0),
-                    panel.py(sc.road.lane_center_y_m + sc.road.lane_half_width_m));
-      cairo_line_to(cr, panel.px(b.x1),
-                    panel.py(sc.road.lane_center_y_m + sc.road.lane_half_width_m));
-      cairo_stroke(cr);
-      const double stop_x = sc.road.crossing_x_m - report.planner.stop_line_offset_m;
-      set(cr, {0.2, 0.2, 0.2});
-      cairo_move_to(cr, panel.px(stop_x), panel.py(-sc.road.half_width_m));
-      cairo_line_to(cr, panel.px(stop_x), panel.py(sc.road.half_width_m));
-      cairo_stroke(cr);
-      cairo_set_dash(cr, nullptr, 0, 0);
-      set(cr, {1, 1, 1});
-      for (double y = -sc.road.half_width_m + 0.25; y < sc.road.half_width_m; y += 1.0) {
-        cairo_rectangle(cr, panel.px(sc.road.crossing_x_m - 1.0), panel.py(y + 0.5), 2.0 * scale,
-                        0.5 * scale);
-        cairo_fill(cr);
-      }
-      // The vehicle's path and footprints once per second.
-      set(cr, orange);
-      cairo_set_line_width(cr, 2);
-      for (std::size_t k = 0; k < r.trace.size(); ++k)
-        (k ? cairo_line_to : cairo_move_to)(cr, panel.px(r.trace[k].vehicle_x_m),
-                                            panel.py(r.trace[k].vehicle_y_m));
-      cairo_stroke(cr);
-      double next_t = 0.0;
-      for (const auto& s : r.trace) {
-        if (s.time_s + 1e-9 < next_t) continue;
-        next_t += 1.0;
-        cairo_save(cr);
-        cairo_translate(cr, panel.px(s.vehicle_x_m), panel.py(s.vehicle_y_m));
-        cairo_rotate(cr, -s.heading_rad);
-        cairo_rectangle(cr, -0.5 * sc.vehicle.length_m * scale, -0.5 * sc.vehicle.width_m * scale,
-                        sc.vehicle.length_m * scale, sc.vehicle.width_m * scale);
-        cairo_restore(cr);
-        set(cr, orange, 0.35);
-        cairo_fill_preserve(cr);
-        set(cr, {0.5, 0.3, 0.0});
-        cairo_set_line_width(cr, 1);
-        cairo_stroke(cr);
-        text(cr, format_fixed(s.time_s, 0), panel.px(s.vehicle_x_m),
-             panel.py(s.vehicle_y_m + 0.5 * sc.vehicle.width_m) - 2, 9, 0.5, 1.0);
-      }
-      // The pedestrian every 0.5 s.
-      next_t = 0.0;
-      for (const auto& s : r.trace) {
-        if (s.time_s + 1e-9 < next_t) continue;
-        next_t += 0.5;
-        set(cr, dominance_color(r.dominance));
-        cairo_new_sub_path(cr);
-        cairo_arc(cr, panel.px(sc.road.crossing_x_m), panel.py(s.pedestrian_y_m), 3.5, 0, 2 * kPi);
-        cairo_fill(cr);
-      }
+      draw_road(cr, panel, b, report, scale);
+      draw_vehicle(cr, panel, r, report, scale);
+      draw_pedestrian(cr, panel, r, report);
       panel.unclip();
     }
     const double bar_top = kCrowdTopPx + 20;

@@ -26,14 +26,7 @@ struct Range {
   double lo = 0, hi = 1;
 };
 
-/// "Nice" tick step (1, 2 or 5 × 10^k) giving about `target` ticks over the range.
-double nice_step(double span, int target) {
-  const double raw = span / std::max(1, target);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (raw <= m * mag) return m * mag;
-  return 10 * mag;
-}
+using detail::nice_step;
 
 Range data_range(const Chart& c, bool x_axis) {
   double lo = INFINITY, hi = -INFINITY;
@@ -121,15 +114,7 @@ class Painter {
 
   void text(const std::string& s, double x, double y, double size, double align_x, double align_y,
             double angle = 0) {
-    cairo_save(cr_);
-    cairo_set_font_size(cr_, size);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr_, s.c_str(), &e);
-    cairo_move_to(cr_, x, y);
-    cairo_rotate(cr_, angle);
-    cairo_rel_move_to(cr_, -e.x_bearing - align_x * e.width, -e.y_bearing - align_y * e.height);
-    cairo_show_text(cr_, s.c_str());
-    cairo_restore(cr_);
+    detail::draw_text(cr_, s, x, y, size, align_x, align_y, angle);
   }
 
   void grid_and_axes() {
@@ -277,11 +262,8 @@ std::string render_png(const Chart& chart) {
   cairo_t* cr = cairo_create(surface);
   Painter(cr, chart).draw();
   cairo_destroy(cr);
-  std::string png;
-  const auto status = cairo_surface_write_to_png_stream(surface, detail::append_to_string, &png);
+  std::string png = detail::png_bytes(surface);
   cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw RuntimeError(std::string("cairo PNG: ") + cairo_status_to_string(status));
   return png;
 }
 
