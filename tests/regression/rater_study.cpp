@@ -43,7 +43,7 @@ std::vector<PlanSlot> plan_slots(const std::filesystem::path& path) {
 }  // namespace
 
 RaterData quick_run_study() {
-  const auto tables = pdm::testing::source_dir() / "results" / "reference" / "tables";
+  const auto tables = pdm::testing::source_dir() / "tests" / "reproduce" / "reference" / "tables";
   const auto videos = manifest_videos(tables / "manifest.json");
   const auto plan = plan_slots(tables / "plan.csv");
   const auto panel = simulate_panel(videos, plan, paper_model(), RaterModel{}, 1);
