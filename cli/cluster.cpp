@@ -8,8 +8,6 @@
 #include <vector>
 
 #include "pdm/cluster/slurm.h"
-#include "pdm/common/error.h"
-#include "pdm/common/text.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -41,15 +39,8 @@ void add_slurm_options(CLI::App& cmd, SlurmArgs& a, const std::string& task_verb
 
 cluster::SlurmOptions resolved(const SlurmArgs& a) {
   cluster::SlurmOptions o = a.options;
-  o.pdm = a.pdm.empty() ? std::filesystem::read_symlink("/proc/self/exe")
-                        : std::filesystem::path(a.pdm);
-  for (auto word : split_whitespace(a.args)) {
-    if (word.find_first_of("'\"") != std::string_view::npos)
-      throw InputError(
-          "", 0, "--args",
-          "arguments are split at spaces; quotes are not supported, got '" + a.args + "'");
-    o.task_args.emplace_back(word);
-  }
+  o.pdm = a.pdm.empty() ? cluster::current_executable() : std::filesystem::path(a.pdm);
+  o.task_args = cluster::split_task_args(a.args);
   return o;
 }
 
@@ -65,13 +56,7 @@ void print_jobs(const cluster::SlurmJobs& jobs) {
                 jobs.array_script.c_str(), jobs.merge_script.c_str());
 }
 
-}  // namespace
-
-void register_cluster(CLI::App& app) {
-  CLI::App& cluster =
-      noun(app, "cluster", "stimulus builds and identify batches as cluster jobs (Slurm)");
-  CLI::App& slurm = noun(cluster, "slurm", "write (and submit) Slurm job arrays");
-
+void register_slurm_stimuli(CLI::App& slurm) {
   struct StimuliArgs {
     SlurmArgs slurm;
     std::string set;
@@ -91,7 +76,9 @@ void register_cluster(CLI::App& app) {
     if (!s->scenario_dir.empty()) scen = s->scenario_dir;
     print_jobs(cluster::slurm_stimuli(s->set, resolved(s->slurm), scen));
   });
+}
 
+void register_slurm_identify(CLI::App& slurm) {
   struct IdentifyArgs {
     SlurmArgs slurm;
     std::vector<std::string> files;
@@ -113,7 +100,9 @@ void register_cluster(CLI::App& app) {
     std::vector<std::filesystem::path> files(i->files.begin(), i->files.end());
     print_jobs(cluster::slurm_identify(files, i->out, o));
   });
+}
 
+void register_merge_identify(CLI::App& cluster) {
   auto merge_out = std::make_shared<std::string>();
   auto* merge = cluster.add_subcommand(
       "merge-identify",
@@ -124,6 +113,17 @@ void register_cluster(CLI::App& app) {
     std::printf("indexed %zu outputs (%zu pedestrians) in %s\n", m.outputs, m.pedestrians,
                 m.index.c_str());
   });
+}
+
+}  // namespace
+
+void register_cluster(CLI::App& app) {
+  CLI::App& cluster =
+      noun(app, "cluster", "stimulus builds and identify batches as cluster jobs (Slurm)");
+  CLI::App& slurm = noun(cluster, "slurm", "write (and submit) Slurm job arrays");
+  register_slurm_stimuli(slurm);
+  register_slurm_identify(slurm);
+  register_merge_identify(cluster);
 }
 
 }  // namespace pdm::cli

@@ -398,4 +398,20 @@ SlurmJobs slurm_identify(const std::vector<fs::path>& files, const fs::path& out
   return jobs;
 }
 
+std::vector<std::string> split_task_args(const std::string& text) {
+  std::vector<std::string> args;
+  for (auto word : split_whitespace(text)) {
+    if (word.find_first_of("'\"") != std::string_view::npos)
+      throw InputError(
+          "", 0, "--args",
+          "arguments are split at spaces; quotes are not supported, got '" + text + "'");
+    args.emplace_back(word);
+  }
+  return args;
+}
+
+fs::path current_executable() {
+  return fs::read_symlink("/proc/self/exe");
+}
+
 }  // namespace pdm::cluster

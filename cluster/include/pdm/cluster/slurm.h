@@ -34,6 +34,13 @@ struct SlurmJobs {
   std::optional<std::string> merge_job_id;  ///< set when submitted (afterok on the array)
 };
 
+/// The extra arguments every task's pdm command gets, from one string split at spaces (the
+/// --args value). Throws InputError naming --args when it holds quotes (no shell parsing).
+std::vector<std::string> split_task_args(const std::string& text);
+
+/// The running program (/proc/self/exe): the pdm the tasks run unless another is named.
+std::filesystem::path current_executable();
+
 /// A stimulus set on the cluster: array task K (1..tasks) runs
 /// `pdm stimuli build SET --shard K/tasks --jobs cpus ARGS`; the merge job (afterok on the whole
 /// array) runs `pdm stimuli merge SET` (verifies every video's hash) and `pdm stimuli analyse`.
