@@ -9,6 +9,7 @@ add_executable(pdm
   identify.cpp
   model.cpp
   navigate.cpp
+  options.cpp
   render.cpp
   reproduce.cpp
   simulate.cpp
@@ -26,7 +27,7 @@ target_link_libraries(pdm PRIVATE pdm_build_flags CLI11::CLI11 pdm::common)
 target_link_libraries(pdm PRIVATE pdm::navigation)
 target_link_libraries(pdm PRIVATE pdm::study)
 target_link_libraries(pdm PRIVATE pdm::renderer pdm::scenarios)
-target_link_libraries(pdm PRIVATE pdm::regression pdm::results pdm::study)
+target_link_libraries(pdm PRIVATE pdm::regression pdm::pipeline pdm::report pdm::study)
 target_link_libraries(pdm PRIVATE pdm::identify)
 target_link_libraries(pdm PRIVATE pdm::cluster)
 target_link_libraries(pdm PRIVATE pdm::scenarios)

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "options.h"
 #include "pdm/common/error.h"
-#include "pdm/common/text.h"
-#include "pdm/results/stimulus_analysis.h"
-#include "pdm/results/stimulus_build.h"
+#include "pdm/pipeline/stimulus_analysis.h"
+#include "pdm/pipeline/stimulus_build.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -21,9 +21,9 @@ struct BuildArgs {
   std::string set;
   int jobs = 0;
   std::string shard;
-  std::string size = "960x540";
-  int crf = 20;
-  std::string preset = "veryfast";
+  std::string size = frame_size_text(renderer::RenderSettings{});
+  int crf = renderer::RenderSettings{}.crf;
+  std::string preset = renderer::RenderSettings{}.preset;
   bool frames = false;
   bool no_aa = false;
   bool quick = false;
@@ -32,18 +32,8 @@ struct BuildArgs {
   std::vector<std::string> sets;
 };
 
-std::pair<int, int> parse_pair(const std::string& text, char sep, const std::string& field,
-                               const std::string& expected) {
-  const auto at = text.find(sep);
-  const auto a = at == std::string::npos ? std::nullopt : parse_int(text.substr(0, at));
-  const auto b = at == std::string::npos ? std::nullopt : parse_int(text.substr(at + 1));
-  if (!a || !b || *a <= 0 || *b <= 0 || *a > 100000 || *b > 100000)
-    throw InputError("", 0, field, "expected " + expected + ", got '" + text + "'");
-  return {static_cast<int>(*a), static_cast<int>(*b)};
-}
-
-results::StimulusBuildOptions options_from(const BuildArgs& a) {
-  results::StimulusBuildOptions o;
+pipeline::StimulusBuildOptions options_from(const BuildArgs& a) {
+  pipeline::StimulusBuildOptions o;
   o.set_dir = a.set;
   o.jobs = a.jobs;
   if (!a.shard.empty()) {
@@ -51,13 +41,9 @@ results::StimulusBuildOptions options_from(const BuildArgs& a) {
     if (o.shard_index > o.shard_count)
       throw InputError("", 0, "--shard", "K must be at most N, got '" + a.shard + "'");
   }
-  auto [w, h] = parse_pair(a.quick ? std::string("480x270") : a.size, 'x', "--size",
-                           "WIDTHxHEIGHT with even sizes, e.g. 960x540");
-  if (w % 2 != 0 || h % 2 != 0 || w > 8192 || h > 8192)
-    throw InputError("", 0, "--size", "expected even sizes up to 8192, got '" + a.size + "'");
-  o.settings.width = w;
-  o.settings.height = h;
-  o.settings.msaa_samples = (a.no_aa || a.quick) ? 1 : 4;
+  // --quick: preview quality (480x270 per half, no anti-aliasing).
+  parse_frame_size(a.quick ? std::string("480x270") : a.size, "--size", o.settings);
+  o.settings.msaa_samples = (a.no_aa || a.quick) ? 1 : renderer::RenderSettings{}.msaa_samples;
   o.settings.crf = a.crf;
   o.settings.preset = a.preset;
   o.settings.character = a.character;
@@ -67,7 +53,7 @@ results::StimulusBuildOptions options_from(const BuildArgs& a) {
   return o;
 }
 
-void print_analysis(const results::StimulusAnalysis& an) {
+void print_analysis(const pipeline::StimulusAnalysis& an) {
   if (an.exit_ratio)
     std::printf(
         "narrow exit: most dominant %s exits in %.2f x the time of most submissive %s "
@@ -82,7 +68,7 @@ void print_analysis(const results::StimulusAnalysis& an) {
 
 void run_build(const BuildArgs& a) {
   const auto o = options_from(a);
-  const auto s = results::build_stimuli(o);
+  const auto s = pipeline::build_stimuli(o);
   std::printf("stimuli build %d/%d: %zu entries, %zu built, %zu already done (%.1f s)\n",
               o.shard_index, o.shard_count, s.entries, s.built, s.skipped, s.wall_s);
   if (s.reference_render_s > 0)
@@ -102,8 +88,7 @@ void run_build(const BuildArgs& a) {
 }  // namespace
 
 void register_stimuli_build(CLI::App& app) {
-  CLI::App& stimuli =
-      noun(app, "stimuli", "stimulus sets: design the videos' parameters, build them");
+  CLI::App& stimuli = stimuli_noun(app);
   auto args = std::make_shared<BuildArgs>();
   auto* cmd = stimuli.add_subcommand(
       "build", "simulate and render every manifest entry (resumable, parallel, shardable)");
@@ -135,7 +120,7 @@ void register_stimuli_build(CLI::App& app) {
       "merge", "verify every entry's video hash from the shard records; write the manifest");
   merge->add_option("set", *merge_set, "set folder holding manifest.json and shards/")->required();
   merge->callback([merge_set] {
-    const auto s = results::merge_stimuli(*merge_set);
+    const auto s = pipeline::merge_stimuli(*merge_set);
     std::printf("merged %zu entries from %zu shard files into %s/manifest.json\n", s.entries,
                 s.shard_files, merge_set->c_str());
   });
@@ -151,9 +136,9 @@ void register_stimuli_build(CLI::App& app) {
   analyse->add_option("--scenario-dir", an->scenario_dir,
                       "read <scenario>.toml from here instead of the built-in study scenarios");
   analyse->callback([an] {
-    results::AnalysisOptions o;
+    pipeline::AnalysisOptions o;
     if (!an->scenario_dir.empty()) o.scenario_dir = an->scenario_dir;
-    print_analysis(results::analyse_stimuli(an->set, o));
+    print_analysis(pipeline::analyse_stimuli(an->set, o));
   });
 }
 
