@@ -1,9 +1,6 @@
 # scenarios: the four study scenarios as TOML data files, their loader and validation, running
-# them through the simulator, and trajectory CSV output. May use: common, sim, toml++.
-find_package(tomlplusplus REQUIRED)
-# toml++ is used header-only (TOML_HEADER_ONLY, its default) so that its parser is compiled, and
-# instrumented, with our own code; the imported target would force the shared library.
-get_target_property(PDM_TOMLPP_INCLUDE tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+# them through the simulator, and trajectory CSV output. May use: common (and its TOML reader),
+# sim.
 
 # The study scenarios, in the paper's order, embedded into the library at build time.
 set(PDM_STUDY_SCENARIOS
@@ -24,4 +21,3 @@ pdm_add_library(scenarios
           src/trajectory_io.cpp src/study.cpp ${embedded}
   PUBLIC_DEPS pdm::common pdm::sim
   INSTALL)
-target_include_directories(pdm_scenarios SYSTEM PRIVATE ${PDM_TOMLPP_INCLUDE})

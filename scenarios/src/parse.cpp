@@ -1,17 +1,14 @@
-// TOML scenario reader: every key is checked for type and range, unknown keys are rejected, and
-// each error is one line naming the file, the line toml++ recorded and the key path.
-#include <toml++/toml.h>
-
+// TOML scenario reader (common's TomlReader): every key is checked for type and range, unknown
+// keys are rejected, and each error is one line naming the file, line, column and key path.
 #include <cmath>
-#include <initializer_list>
 #include <limits>
-#include <sstream>
 
 #include "geometry.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/common/sha256.h"
 #include "pdm/common/text.h"
+#include "pdm/common/toml.h"
 #include "pdm/scenarios/scenario.h"
 
 namespace pdm::scenarios {
@@ -21,223 +18,26 @@ constexpr std::size_t kMaxVertices = 1000;
 constexpr long long kMaxGroupAgents = 10000;
 constexpr double kMaxCoordinate_m = 1.0e6;
 
-/// Integers print without exponent or decimals ("1000000", not "1e+06").
-std::string nice(double v) {
-  if (std::abs(v) < 1e15 && v == std::floor(v)) return std::to_string(static_cast<long long>(v));
-  return format_double(v);
-}
-
-struct Range {
-  double min;
-  double max;
-  bool min_open = false;  ///< excludes min
-  std::string text() const {
-    return std::string(min_open ? "(" : "[") + nice(min) + ", " + nice(max) + "]";
-  }
-  bool contains(double v) const { return (min_open ? v > min : v >= min) && v <= max; }
-};
-
-std::string type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    default:
-      return "nothing";
-  }
-}
+using Reader = TomlReader;
+using Range = NumberRange;
 
 std::string describe(const toml::node& node) {
-  if (const auto* i = node.as_integer()) return std::to_string(i->get());
-  if (const auto* f = node.as_floating_point()) return format_double(f->get());
-  if (const auto* s = node.as_string()) {
-    std::string v = s->get();
-    if (v.size() > 40) v = v.substr(0, 40) + "...";
-    return "\"" + v + "\"";
-  }
-  return type_name(node);
+  return describe_toml(node);
 }
 
-/// Reads one table, remembering its key path for messages and which keys were used.
-class Reader {
- public:
-  Reader(const std::string& source, const toml::table& table, std::string path)
-      : source_(source), table_(table), path_(std::move(path)) {}
-
-  const toml::table& table() const { return table_; }
-  const std::string& path() const { return path_; }
-  long line() const { return static_cast<long>(table_.source().begin.line); }
-
-  std::string key_path(std::string_view key) const {
-    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
-  }
-
-  [[noreturn]] void fail(const toml::node* node, std::string_view key,
-                         const std::string& message) const {
-    const long at = node != nullptr ? static_cast<long>(node->source().begin.line) : line();
-    throw InputError(source_, at, key_path(key), message);
-  }
-
-  const toml::node* find(std::string_view key) const { return table_.get(key); }
-  bool has(std::string_view key) const { return find(key) != nullptr; }
-
-  const toml::node& require(std::string_view key, std::string_view what) const {
-    const toml::node* node = find(key);
-    if (node == nullptr)
-      fail(nullptr, key, "missing required key (expected " + std::string(what) + ")");
-    return *node;
-  }
-
-  /// Rejects any key not in `allowed`, naming the allowed ones.
-  void only_keys(std::initializer_list<std::string_view> allowed) const {
-    for (const auto& [key, node] : table_) {
-      bool known = false;
-      for (auto k : allowed)
-        known = known || key.str() == k;
-      if (known) continue;
-      std::string list;
-      for (auto k : allowed)
-        list += (list.empty() ? "" : ", ") + std::string(k);
-      throw InputError(source_, static_cast<long>(key.source().begin.line), key_path(key.str()),
-                       "unknown key (expected one of: " + list + ")");
-    }
-  }
-
-  double number(std::string_view key, Range range) const {
-    return number_of(require(key, "a number in " + range.text()), key, range);
-  }
-  std::optional<double> optional_number(std::string_view key, Range range) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return std::nullopt;
-    return number_of(*node, key, range);
-  }
-  double number_of(const toml::node& node, std::string_view key, Range range) const {
-    double v = 0.0;
-    if (const auto* i = node.as_integer())
-      v = static_cast<double>(i->get());
-    else if (const auto* f = node.as_floating_point())
-      v = f->get();
-    else
-      fail(&node, key, "expected a number in " + range.text() + ", got " + describe(node));
-    if (!std::isfinite(v) || !range.contains(v))
-      fail(&node, key, "expected a number in " + range.text() + ", got " + describe(node));
-    return v;
-  }
-
-  long long integer(std::string_view key, long long min, long long max) const {
-    return integer_of(require(key, "an integer"), key, min, max);
-  }
-  std::optional<long long> optional_integer(std::string_view key, long long min,
-                                            long long max) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return std::nullopt;
-    return integer_of(*node, key, min, max);
-  }
-  long long integer_of(const toml::node& node, std::string_view key, long long min,
-                       long long max) const {
-    const std::string expected =
-        "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
-    const auto* i = node.as_integer();
-    if (i == nullptr || i->get() < min || i->get() > max)
-      fail(&node, key, expected + ", got " + describe(node));
-    return i->get();
-  }
-
-  std::string string(std::string_view key) const {
-    return string_of(require(key, "a string"), key);
-  }
-  std::optional<std::string> optional_string(std::string_view key) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return std::nullopt;
-    return string_of(*node, key);
-  }
-  std::string string_of(const toml::node& node, std::string_view key) const {
-    const auto* s = node.as_string();
-    if (s == nullptr) fail(&node, key, "expected a string, got " + describe(node));
-    return s->get();
-  }
-
-  /// A string that must be one of `choices`; returns its index.
-  std::size_t choice(std::string_view key, std::initializer_list<std::string_view> choices) const {
-    return choice_of(require(key, "a string"), key, choices);
-  }
-  std::size_t choice_of(const toml::node& node, std::string_view key,
-                        std::initializer_list<std::string_view> choices) const {
-    const std::string value = string_of(node, key);
-    std::size_t index = 0;
-    std::string list;
-    for (auto c : choices) {
-      if (value == c) return index;
-      list += (list.empty() ? "\"" : ", \"") + std::string(c) + "\"";
-      ++index;
-    }
-    fail(&node, key, "expected one of " + list + ", got " + describe(node));
-  }
-
-  /// An array of exactly `n` numbers, each within ±1e6.
-  std::vector<double> numbers_of(const toml::node& node, std::string_view key, std::size_t n,
-                                 std::string_view what) const {
-    const auto* array = node.as_array();
-    if (array == nullptr || array->size() != n)
-      fail(&node, key,
-           "expected " + std::string(what) + ", got " + describe(node) +
-               (array != nullptr ? " of " + std::to_string(array->size()) : ""));
-    std::vector<double> out;
-    for (const auto& element : *array)
-      out.push_back(number_of(element, key, {-kMaxCoordinate_m, kMaxCoordinate_m}));
-    return out;
-  }
-
-  sim::Vec2 vec2(std::string_view key) const {
-    return vec2_of(require(key, "[x, y] in metres"), key);
-  }
-  sim::Vec2 vec2_of(const toml::node& node, std::string_view key) const {
-    const auto v = numbers_of(node, key, 2, "[x, y] (two numbers)");
-    return {static_cast<float>(v[0]), static_cast<float>(v[1])};
-  }
-  std::array<double, 3> vec3(std::string_view key) const {
-    const auto v =
-        numbers_of(require(key, "[x, y, z] in metres"), key, 3, "[x, y, z] (three numbers)");
-    return {v[0], v[1], v[2]};
-  }
-
-  const toml::table& subtable(std::string_view key) const {
-    const toml::node& node = require(key, "a table");
-    if (!node.is_table()) fail(&node, key, "expected a table, got " + describe(node));
-    return *node.as_table();
-  }
-  const toml::array* optional_array(std::string_view key) const {
-    const toml::node* node = find(key);
-    if (node == nullptr) return nullptr;
-    if (!node->is_array()) fail(node, key, "expected an array, got " + describe(*node));
-    return node->as_array();
-  }
-
-  Reader child(const toml::node& node, std::string_view key, const std::string& path) const {
-    if (!node.is_table()) fail(&node, key, "expected a table, got " + describe(node));
-    return Reader(source_, *node.as_table(), path);
-  }
-
- private:
-  const std::string& source_;
-  const toml::table& table_;
-  std::string path_;
-};
+sim::Vec2 vec2_of(const Reader& r, const toml::node& node, std::string_view key) {
+  const auto v =
+      r.numbers_of(node, key, 2, "[x, y] (two numbers)", {-kMaxCoordinate_m, kMaxCoordinate_m});
+  return {static_cast<float>(v[0]), static_cast<float>(v[1])};
+}
+sim::Vec2 vec2(const Reader& r, std::string_view key) {
+  return vec2_of(r, r.require(key, "[x, y] in metres"), key);
+}
+std::array<double, 3> vec3(const Reader& r, std::string_view key) {
+  const auto v = r.numbers_of(r.require(key, "[x, y, z] in metres"), key, 3,
+                              "[x, y, z] (three numbers)", {-kMaxCoordinate_m, kMaxCoordinate_m});
+  return {v[0], v[1], v[2]};
+}
 
 // Ranges of the agent settings (wider than the study's parameter box).
 constexpr Range kNeighborDist{0.0, 1000.0, true};
@@ -325,7 +125,7 @@ std::vector<Obstacle> read_obstacles(const Reader& root) {
                  describe(node) +
                  (points != nullptr ? " of " + std::to_string(points->size()) : ""));
     for (const auto& p : *points)
-      obstacle.vertices.push_back(r.vec2_of(p, "vertices"));
+      obstacle.vertices.push_back(vec2_of(r, p, "vertices"));
     check_polygon(r, node, obstacle);
     obstacles.push_back(std::move(obstacle));
   }
@@ -343,13 +143,13 @@ std::vector<Waypoint> read_waypoints(const Reader& r) {
   for (std::size_t i = 0; i < array->size(); ++i) {
     const toml::node& node = *array->get(i);
     if (!node.is_table()) {
-      const sim::Vec2 p = r.vec2_of(node, "waypoints");
+      const sim::Vec2 p = vec2_of(r, node, "waypoints");
       out.push_back({p, p});
       continue;
     }
     const Reader w = r.child(node, "waypoints", r.key_path("waypoints[" + std::to_string(i) + "]"));
     w.only_keys({"from", "to"});
-    const Waypoint segment{w.vec2("from"), w.vec2("to")};
+    const Waypoint segment{vec2(w, "from"), vec2(w, "to")};
     if (!segment.is_segment())
       w.fail(w.find("to"), "to", "segment end points coincide (write a point as [x, y])");
     out.push_back(segment);
@@ -366,8 +166,8 @@ void read_goal(const Reader& r, GroupSpec& g) {
     if (g.role == Role::standing)
       r.fail(r.find("goal_origin"), "goal_origin", "standing agents have no goal");
     g.goal_rule = GoalRule::grid;
-    g.goal_origin = r.vec2("goal_origin");
-    g.goal_spacing_m = r.vec2("goal_spacing_m");
+    g.goal_origin = vec2(r, "goal_origin");
+    g.goal_spacing_m = vec2(r, "goal_spacing_m");
     g.waypoints = read_waypoints(r);
     return;
   }
@@ -384,7 +184,7 @@ void read_goal(const Reader& r, GroupSpec& g) {
   g.waypoints = read_waypoints(r);
   if (has_offset) {
     g.goal_rule = GoalRule::offset;
-    g.goal_offset = r.vec2("goal_offset");
+    g.goal_offset = vec2(r, "goal_offset");
     return;
   }
   const toml::node& node =
@@ -396,7 +196,7 @@ void read_goal(const Reader& r, GroupSpec& g) {
     return;
   }
   g.goal_rule = GoalRule::point;
-  g.goal = r.vec2_of(node, "goal");
+  g.goal = vec2_of(r, node, "goal");
 }
 
 void read_list_agents(const Reader& r, GroupSpec& g) {
@@ -411,14 +211,14 @@ void read_list_agents(const Reader& r, GroupSpec& g) {
         r.child(*array->get(i), "agents", r.key_path("agents[" + std::to_string(i) + "]"));
     a.only_keys({"start", "goal", "waypoints", "settings"});
     AgentSpec spec;
-    spec.start = a.vec2("start");
+    spec.start = vec2(a, "start");
     if (g.role == Role::standing) {
       if (a.has("goal") || a.has("waypoints")) {
         const char* key = a.has("goal") ? "goal" : "waypoints";
         a.fail(a.find(key), key, "standing agents have no goal (their preferred velocity is zero)");
       }
     } else {
-      spec.goal = a.vec2("goal");
+      spec.goal = vec2(a, "goal");
       spec.waypoints = read_waypoints(a);
     }
     if (const toml::node* s = a.find("settings"))
@@ -427,57 +227,67 @@ void read_list_agents(const Reader& r, GroupSpec& g) {
   }
 }
 
+constexpr Range kJitter{0.0, 100.0};
+
+void read_ring(const Reader& r, GroupSpec& g) {
+  r.only_keys({"name", "role", "kind", "settings", "overrides", "count", "center", "ring_radius_m",
+               "phase_deg", "jitter_m", "goal", "goal_offset", "waypoints", "highlighted_index"});
+  g.count = static_cast<int>(r.integer("count", 1, kMaxGroupAgents));
+  g.center = vec2(r, "center");
+  g.ring_radius_m = static_cast<float>(r.number("ring_radius_m", {0.0, 1.0e5, true}));
+  g.phase_deg = r.optional_number("phase_deg", {-360.0, 360.0}).value_or(0.0);
+  g.jitter_m = static_cast<float>(r.optional_number("jitter_m", kJitter).value_or(0.0));
+}
+
+void read_grid(const Reader& r, GroupSpec& g) {
+  r.only_keys({"name", "role", "kind", "settings", "overrides", "origin", "rows", "columns",
+               "spacing_m", "odd_row_shift_m", "jitter_m", "goal", "goal_offset", "waypoints",
+               "goal_origin", "goal_spacing_m", "highlighted_index"});
+  g.origin = vec2(r, "origin");
+  g.rows = static_cast<int>(r.integer("rows", 1, kMaxGroupAgents));
+  g.columns = static_cast<int>(r.integer("columns", 1, kMaxGroupAgents));
+  if (static_cast<long long>(g.rows) * g.columns > kMaxGroupAgents)
+    r.fail(r.find("columns"), "columns",
+           "rows * columns must be at most " + std::to_string(kMaxGroupAgents));
+  g.count = g.rows * g.columns;
+  g.spacing_m = vec2(r, "spacing_m");
+  g.odd_row_shift_m =
+      static_cast<float>(r.optional_number("odd_row_shift_m", {-1000.0, 1000.0}).value_or(0.0));
+  g.jitter_m = static_cast<float>(r.optional_number("jitter_m", kJitter).value_or(0.0));
+}
+
+void read_random_in_rect(const Reader& r, GroupSpec& g) {
+  r.only_keys({"name", "role", "kind", "settings", "overrides", "count", "min", "max",
+               "min_separation_m", "goal", "goal_offset", "waypoints", "highlighted_index"});
+  g.count = static_cast<int>(r.integer("count", 1, kMaxGroupAgents));
+  g.rect_min = vec2(r, "min");
+  g.rect_max = vec2(r, "max");
+  if (!(g.rect_min.x < g.rect_max.x && g.rect_min.y < g.rect_max.y))
+    r.fail(r.find("max"), "max", "expected max > min in both x and y");
+  g.min_separation_m =
+      static_cast<float>(r.optional_number("min_separation_m", {0.0, 100.0}).value_or(0.0));
+}
+
 GroupSpec read_group(const Reader& r) {
   GroupSpec g;
   g.line = r.line();
   g.name = r.optional_string("name").value_or(r.path());
   g.role = static_cast<Role>(r.choice("role", {"crowd", "standing", "highlighted"}));
   g.kind = static_cast<GroupKind>(r.choice("kind", {"list", "ring", "grid", "random_in_rect"}));
-  const Range jitter{0.0, 100.0};
   switch (g.kind) {
     case GroupKind::list:
       r.only_keys({"name", "role", "kind", "settings", "agents"});
       read_list_agents(r, g);
       break;
     case GroupKind::ring:
-      r.only_keys({"name", "role", "kind", "settings", "overrides", "count", "center",
-                   "ring_radius_m", "phase_deg", "jitter_m", "goal", "goal_offset", "waypoints",
-                   "highlighted_index"});
-      g.count = static_cast<int>(r.integer("count", 1, kMaxGroupAgents));
-      g.center = r.vec2("center");
-      g.ring_radius_m = static_cast<float>(r.number("ring_radius_m", {0.0, 1.0e5, true}));
-      g.phase_deg = r.optional_number("phase_deg", {-360.0, 360.0}).value_or(0.0);
-      g.jitter_m = static_cast<float>(r.optional_number("jitter_m", jitter).value_or(0.0));
+      read_ring(r, g);
       break;
-    case GroupKind::grid: {
-      r.only_keys({"name", "role", "kind", "settings", "overrides", "origin", "rows", "columns",
-                   "spacing_m", "odd_row_shift_m", "jitter_m", "goal", "goal_offset", "waypoints",
-                   "goal_origin", "goal_spacing_m", "highlighted_index"});
-      g.origin = r.vec2("origin");
-      g.rows = static_cast<int>(r.integer("rows", 1, kMaxGroupAgents));
-      g.columns = static_cast<int>(r.integer("columns", 1, kMaxGroupAgents));
-      if (static_cast<long long>(g.rows) * g.columns > kMaxGroupAgents)
-        r.fail(r.find("columns"), "columns",
-               "rows * columns must be at most " + std::to_string(kMaxGroupAgents));
-      g.count = g.rows * g.columns;
-      g.spacing_m = r.vec2("spacing_m");
-      g.odd_row_shift_m =
-          static_cast<float>(r.optional_number("odd_row_shift_m", {-1000.0, 1000.0}).value_or(0.0));
-      g.jitter_m = static_cast<float>(r.optional_number("jitter_m", jitter).value_or(0.0));
+    case GroupKind::grid:
+      read_grid(r, g);
       break;
-    }
-    case GroupKind::random_in_rect: {
-      r.only_keys({"name", "role", "kind", "settings", "overrides", "count", "min", "max",
-                   "min_separation_m", "goal", "goal_offset", "waypoints", "highlighted_index"});
-      g.count = static_cast<int>(r.integer("count", 1, kMaxGroupAgents));
-      g.rect_min = r.vec2("min");
-      g.rect_max = r.vec2("max");
-      if (!(g.rect_min.x < g.rect_max.x && g.rect_min.y < g.rect_max.y))
-        r.fail(r.find("max"), "max", "expected max > min in both x and y");
-      g.min_separation_m =
-          static_cast<float>(r.optional_number("min_separation_m", {0.0, 100.0}).value_or(0.0));
+    case GroupKind::random_in_rect:
+      read_random_in_rect(r, g);
       break;
-    }
   }
   if (g.kind != GroupKind::list) read_goal(r, g);
   if (auto h = r.optional_integer("highlighted_index", 0, g.count - 1)) {
@@ -525,8 +335,8 @@ void read_simulation(const Reader& r, Scenario& s) {
 
 void read_camera(const Reader& r, Scenario& s) {
   r.only_keys({"eye_m", "target_m", "vertical_fov_deg"});
-  s.camera.eye_m = r.vec3("eye_m");
-  s.camera.target_m = r.vec3("target_m");
+  s.camera.eye_m = vec3(r, "eye_m");
+  s.camera.target_m = vec3(r, "target_m");
   s.camera.vertical_fov_deg = r.number("vertical_fov_deg", {0.0, 179.0, true});
   if (s.camera.eye_m == s.camera.target_m)
     r.fail(r.find("target_m"), "target_m", "camera target must differ from its eye");
@@ -534,7 +344,7 @@ void read_camera(const Reader& r, Scenario& s) {
 
 void read_exit_line(const Reader& r, Scenario& s) {
   r.only_keys({"from", "to"});
-  Segment line{r.vec2("from"), r.vec2("to")};
+  Segment line{vec2(r, "from"), vec2(r, "to")};
   if (line.from == line.to) r.fail(r.find("to"), "to", "exit line end points coincide");
   s.exit_line = line;
 }
@@ -575,107 +385,11 @@ Scenario read_root(const Reader& root) {
   return s;
 }
 
-/// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour in a release build) on some
-/// non-ASCII code points where it tests for whitespace (upstream issues #190 and #295, found
-/// here by fuzzing). TOML allows non-ASCII only inside strings and comments, so we reject it
-/// elsewhere before toml++ sees it, right after a line-ending backslash in a multi-line basic
-/// string (the trigger of #190), and right after an escaping backslash in a basic string (no
-/// TOML escape is a non-ASCII character; toml++ reaches the same point there).
-void reject_unsafe_non_ascii(std::string_view text, const std::string& source) {
-  enum class State { normal, comment, basic, literal, ml_basic, ml_literal };
-  State state = State::normal;
-  long line = 1;
-  long column = 0;
-  bool after_line_continuation = false;
-  auto fail = [&](const char* where) {
-    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                     ": TOML syntax error: non-ASCII character " + where);
-  };
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if ((c & 0xC0) != 0x80) ++column;  // count code points, not continuation bytes
-    if (c == '\n') {
-      ++line;
-      column = 0;
-    }
-    const auto starts = [&](std::string_view token) { return text.substr(i).starts_with(token); };
-    // A backslash at `at` whose next character after spaces and tabs is non-ASCII.
-    const auto escapes_non_ascii = [&](std::size_t at) {
-      std::size_t j = at + 1;
-      while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r'))
-        ++j;
-      return j < text.size() && static_cast<unsigned char>(text[j]) >= 0x80;
-    };
-    switch (state) {
-      case State::normal:
-        if (c >= 0x80) fail("outside a string or comment");
-        if (c == '#')
-          state = State::comment;
-        else if (starts("\"\"\""))
-          state = State::ml_basic, i += 2, column += 2;
-        else if (starts("'''"))
-          state = State::ml_literal, i += 2, column += 2;
-        else if (c == '"')
-          state = State::basic;
-        else if (c == '\'')
-          state = State::literal;
-        break;
-      case State::comment:
-        if (c == '\n') state = State::normal;
-        break;
-      case State::basic:
-        if (c == '\\') {
-          if (escapes_non_ascii(i)) fail("after a backslash (not a TOML escape)");
-          ++i, ++column;
-        } else if (c == '"' || c == '\n')
-          state = State::normal;
-        break;
-      case State::literal:
-        if (c == '\'' || c == '\n') state = State::normal;
-        break;
-      case State::ml_basic:
-        if (after_line_continuation) {
-          if (c >= 0x80) fail("right after a line-ending backslash in a multi-line string");
-          if (c != ' ' && c != '\t' && c != '\n' && c != '\r') after_line_continuation = false;
-        }
-        if (c == '\\') {
-          std::size_t j = i + 1;
-          while (j < text.size() && (text[j] == ' ' || text[j] == '\t' || text[j] == '\r'))
-            ++j;
-          if (j < text.size() && text[j] == '\n')
-            after_line_continuation = true;
-          else if (escapes_non_ascii(i))
-            fail("after a backslash (not a TOML escape)");
-          else
-            ++i, ++column;  // an escape: skip the escaped character
-        } else if (starts("\"\"\"")) {
-          state = State::normal, i += 2, column += 2;
-        }
-        break;
-      case State::ml_literal:
-        if (starts("'''")) state = State::normal, i += 2, column += 2;
-        break;
-    }
-  }
-}
-
 }  // namespace
 
 Scenario parse_scenario(std::string_view text, std::string_view source_name) {
   const std::string source(source_name);
-  reject_unsafe_non_ascii(text, source);
-  toml::table table;
-  try {
-    table = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream message;
-    message << source << ':' << e.source().begin.line << ':' << e.source().begin.column
-            << ": TOML syntax error: " << e.description();
-    std::string line = message.str();
-    for (char& c : line)
-      if (c == '\n' || c == '\r') c = ' ';
-    throw InputError(line);
-  }
+  const toml::table table = parse_toml(text, source);
   Scenario s = read_root(Reader(source, table, ""));
   s.source = source;
   s.sha256 = sha256_hex(text);

@@ -125,13 +125,16 @@ TEST(Vehicle, BadFilesGiveOneLineMessages) {
   const std::string ped = "[[pedestrians]]\nname = \"p\"\ndominance = 0.7\n";
   EXPECT_NE(load_error("format_version = 1\n" + ped).find("format"), std::string::npos);
   std::string e = load_error(head + "[[pedestrians]]\nname = \"p\"\ndominance = 1.7\n");
-  EXPECT_NE(e.find("bad.toml:5: pedestrians[0].dominance: expected a number in [0, 1]"),
+  EXPECT_NE(e.find("bad.toml:5:13: pedestrians[0].dominance: expected a number in [0, 1], got 1.7"),
             std::string::npos)
       << e;
   e = load_error(head + ped + "speed = 3\n");
   EXPECT_NE(e.find("pedestrians[0].speed: unknown key"), std::string::npos) << e;
   e = load_error(head + "[vehicle]\nspeed_mps = \"fast\"\n" + ped);
-  EXPECT_NE(e.find(":4: vehicle.speed_mps: expected a number"), std::string::npos) << e;
+  EXPECT_NE(
+      e.find("bad.toml:4:13: vehicle.speed_mps: expected a number in (0, 1000], got \"fast\""),
+      std::string::npos)
+      << e;
   e = load_error(head + "duration_s = = 3\n");
   EXPECT_NE(e.find("bad.toml:3"), std::string::npos) << e;
   e = load_error(head);
@@ -143,6 +146,13 @@ TEST(Vehicle, BadFilesGiveOneLineMessages) {
   e = load_error(head + "[[pedestrians]]\nname = \"p\"\ndominance = 0.5\nstart_y_m = 0.0\n");
   EXPECT_NE(e.find("start_y_m"), std::string::npos) << e;
   EXPECT_THROW(load_crossing_scenario(pdm::testing::temp_dir() / "missing.toml"), InputError);
+  // Crossing files go through the same guard as scenario files (common/toml.h): a non-ASCII
+  // character that toml++ 3.3.0 would mishandle is refused before it parses.
+  e = load_error(head + "name =-exl\"\xEF\xAE\xBF\"\n" + ped);
+  EXPECT_NE(
+      e.find("/bad.toml:3:12: TOML syntax error: non-ASCII character outside a string or comment"),
+      std::string::npos)
+      << e;
 }
 
 TEST(Vehicle, RejectsOutOfRangeSettings) {

@@ -38,7 +38,7 @@ TEST(PdmSimulate, BadFileGivesOneErrorLineAndStatus1) {
   pdm::write_file_atomic(bad, "format = \"pdmkit-scenario\"\nformat_version = 1\nname = 7\n");
   const Outcome o = run("simulate " + bad.string());
   EXPECT_EQ(o.rc, 1);
-  EXPECT_EQ(o.out, "pdm: error: " + bad.string() + ":3: name: expected a string, got 7\n");
+  EXPECT_EQ(o.out, "pdm: error: " + bad.string() + ":3:8: name: expected a string, got 7\n");
 }
 
 TEST(PdmSimulate, BadOverrideAndUsageErrors) {

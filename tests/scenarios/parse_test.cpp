@@ -224,38 +224,38 @@ INSTANTIATE_TEST_SUITE_P(
                 R"(^bad\.toml:3:\d+: TOML syntax error)"},
         BadCase{"syntax_table", "[camera]", "[camera", R"(^bad\.toml:20:\d+: TOML syntax error)"},
         BadCase{"wrong_format", "\"pdmkit-scenario\"", "\"other\"",
-                R"(^bad\.toml:1: format: expected "pdmkit-scenario")"},
+                R"(^bad\.toml:1:\d+: format: expected "pdmkit-scenario")"},
         BadCase{"future_version", "format_version = 1", "format_version = 2",
-                R"(^bad\.toml:2: format_version: expected an integer in \[1, 1\], got 2)"},
+                R"(^bad\.toml:2:\d+: format_version: expected an integer in \[1, 1\], got 2)"},
         BadCase{"bad_name", "name = \"tiny\"", "name = \"Tiny Scenario\"",
-                R"(^bad\.toml:3: name: expected 1-64 characters)"},
+                R"(^bad\.toml:3:\d+: name: expected 1-64 characters)"},
         BadCase{"unknown_top", "name = \"tiny\"", "name = \"tiny\"\nspeed = 3",
-                R"(^bad\.toml:4: speed: unknown key \(expected one of: format,)"},
+                R"(^bad\.toml:4:\d+: speed: unknown key \(expected one of: format,)"},
         BadCase{"unknown_nested", "physics = \"none\"", "physics = \"none\"\nphysic = 1",
-                R"(^bad\.toml:9: simulation\.physic: unknown key)"},
+                R"(^bad\.toml:9:\d+: simulation\.physic: unknown key)"},
         BadCase{
             "dt_type", "time_step_s = 0.1", "time_step_s = \"fast\"",
-            R"(^bad\.toml:5: simulation\.time_step_s: expected a number in \(0, 10\], got "fast")"},
+            R"(^bad\.toml:5:\d+: simulation\.time_step_s: expected a number in \(0, 10\], got "fast")"},
         BadCase{
             "dt_negative", "time_step_s = 0.1", "time_step_s = -0.1",
-            R"(^bad\.toml:5: simulation\.time_step_s: expected a number in \(0, 10\], got -0\.1)"},
+            R"(^bad\.toml:5:\d+: simulation\.time_step_s: expected a number in \(0, 10\], got -0\.1)"},
         BadCase{"dt_nan", "time_step_s = 0.1", "time_step_s = nan",
-                R"(^bad\.toml:5: simulation\.time_step_s: expected a number)"},
+                R"(^bad\.toml:5:\d+: simulation\.time_step_s: expected a number)"},
         BadCase{"missing_duration", "duration_limit_s = 10.0\n", "",
-                R"(^bad\.toml:4: simulation\.duration_limit_s: missing required key)"},
+                R"(^bad\.toml:4:\d+: simulation\.duration_limit_s: missing required key)"},
         BadCase{
             "physics_choice", "physics = \"none\"", "physics = \"bullet\"",
-            R"(^bad\.toml:8: simulation\.physics: expected one of "none", "box2d", got "bullet")"},
+            R"(^bad\.toml:8:\d+: simulation\.physics: expected one of "none", "box2d", got "bullet")"},
         BadCase{"seed_negative", "crowd_seed = 3", "crowd_seed = -3",
-                R"(^bad\.toml:7: simulation\.crowd_seed: expected an integer)"},
+                R"(^bad\.toml:7:\d+: simulation\.crowd_seed: expected an integer)"},
         BadCase{
             "seed_float", "crowd_seed = 3", "crowd_seed = 3.5",
-            R"(^bad\.toml:7: simulation\.crowd_seed: expected an integer in \[0, \d+\], got 3\.5)"},
+            R"(^bad\.toml:7:\d+: simulation\.crowd_seed: expected an integer in \[0, \d+\], got 3\.5)"},
         BadCase{
             "radius_range", "radius_m = 0.8", "radius_m = -1",
-            R"(^bad\.toml:14: agent_defaults\.radius_m: expected a number in \(0, 10\], got -1)"},
+            R"(^bad\.toml:14:\d+: agent_defaults\.radius_m: expected a number in \(0, 10\], got -1)"},
         BadCase{"max_neighbors_float", "max_neighbors = 10", "max_neighbors = 10.5",
-                R"(^bad\.toml:12: agent_defaults\.max_neighbors: expected an integer)"},
+                R"(^bad\.toml:12:\d+: agent_defaults\.max_neighbors: expected an integer)"},
         BadCase{"default_missing", "time_horizon_s = 24.0\n", "",
                 R"(agent_defaults\.time_horizon_s: missing required key)"},
         BadCase{
@@ -263,7 +263,7 @@ INSTANTIATE_TEST_SUITE_P(
             R"(groups\[0\] \(groups\[0\]\): agent 0: pref_speed_mps 3 exceeds max_speed_mps 2\.5)"},
         BadCase{"clockwise", "[[-1.0, 5.0], [1.0, 5.0], [1.0, 6.0], [-1.0, 6.0]]",
                 "[[-1.0, 5.0], [-1.0, 6.0], [1.0, 6.0], [1.0, 5.0]]",
-                R"(^bad\.toml:19: obstacles\[0\]\.vertices: polygon is clockwise)"},
+                R"(^bad\.toml:19:\d+: obstacles\[0\]\.vertices: polygon is clockwise)"},
         BadCase{
             "self_intersecting", "[[-1.0, 5.0], [1.0, 5.0], [1.0, 6.0], [-1.0, 6.0]]",
             "[[-1.0, 5.0], [1.0, 6.0], [1.0, 5.0], [-1.0, 6.0], [-2.0, 5.5]]",
@@ -290,31 +290,32 @@ INSTANTIATE_TEST_SUITE_P(
                 R"(expected exactly one agent with role "highlighted", found 7)"},
         BadCase{
             "role_choice", "role = \"crowd\"", "role = \"robot\"",
-            R"(^bad\.toml:29: groups\[1\]\.role: expected one of "crowd", "standing", "highlighted", got "robot")"},
+            R"(^bad\.toml:29:\d+: groups\[1\]\.role: expected one of "crowd", "standing", "highlighted", got "robot")"},
         BadCase{
             "kind_choice", "kind = \"grid\"", "kind = \"hex\"",
-            R"(^bad\.toml:30: groups\[1\]\.kind: expected one of "list", "ring", "grid", "random_in_rect")"},
+            R"(^bad\.toml:30:\d+: groups\[1\]\.kind: expected one of "list", "ring", "grid", "random_in_rect")"},
         BadCase{"list_goal_missing", ", goal = [5.0, 0.0]", "",
-                R"(^bad\.toml:27: groups\[0\]\.agents\[0\]\.goal: missing required key)"},
+                R"(^bad\.toml:27:\d+: groups\[0\]\.agents\[0\]\.goal: missing required key)"},
         BadCase{"standing_with_goal", "role = \"crowd\"", "role = \"standing\"",
-                R"(^bad\.toml:35: groups\[1\]\.goal_offset: standing agents have no goal)"},
-        BadCase{"grid_rows_zero", "rows = 2", "rows = 0",
-                R"(^bad\.toml:32: groups\[1\]\.rows: expected an integer in \[1, 10000\], got 0)"},
+                R"(^bad\.toml:35:\d+: groups\[1\]\.goal_offset: standing agents have no goal)"},
+        BadCase{
+            "grid_rows_zero", "rows = 2", "rows = 0",
+            R"(^bad\.toml:32:\d+: groups\[1\]\.rows: expected an integer in \[1, 10000\], got 0)"},
         BadCase{"grid_too_big", "columns = 3", "columns = 9000",
                 R"(groups\[1\]\.columns: rows \* columns must be at most 10000)"},
         BadCase{"grid_unknown_key", "rows = 2", "rows = 2\ncount = 4",
-                R"(^bad\.toml:33: groups\[1\]\.count: unknown key)"},
+                R"(^bad\.toml:33:\d+: groups\[1\]\.count: unknown key)"},
         BadCase{
             "start_overlap", "spacing_m = [2.0, -2.0]", "spacing_m = [0.3, -2.0]",
             R"(groups\[1\] \(groups\[1\]\) agent 1: starts within two body radii \(0\.5 m\) of groups\[1\] \(groups\[1\]\) agent 0)"},
         BadCase{"start_in_wall", "start = [-5.0, 0.0]", "start = [0.0, 5.5]",
                 R"(groups\[0\] \(groups\[0\]\): agent 0 starts inside obstacle)"},
         BadCase{"camera_fov", "vertical_fov_deg = 45.0", "vertical_fov_deg = 180.0",
-                R"(^bad\.toml:23: camera\.vertical_fov_deg: expected a number in \(0, 179\])"},
+                R"(^bad\.toml:23:\d+: camera\.vertical_fov_deg: expected a number in \(0, 179\])"},
         BadCase{"camera_missing", "[camera]", "[camera_]",
-                R"(^bad\.toml:20: camera_: unknown key)"},
+                R"(^bad\.toml:20:\d+: camera_: unknown key)"},
         BadCase{"camera_eye_2d", "eye_m = [0.0, -10.0, 10.0]", "eye_m = [0.0, -10.0]",
-                R"(^bad\.toml:21: camera\.eye_m: expected \[x, y, z\])"},
+                R"(^bad\.toml:21:\d+: camera\.eye_m: expected \[x, y, z\])"},
         BadCase{"groups_not_array", "[[groups]]\nrole = \"crowd\"", "[extra]\nrole = \"crowd\"",
                 R"(extra: unknown key|groups)"},
         BadCase{"exit_line_degenerate", "[camera]",
@@ -344,6 +345,10 @@ TEST(ScenarioParse, NonAsciiThatTomlppMishandlesIsRejectedCleanly) {
   EXPECT_EQ(error_of("s = \"\"\"\\ \xc2\xa7\"\"\"\n"),
             "bad.toml:1:8: TOML syntax error: non-ASCII character after a backslash (not a TOML "
             "escape)");
+  // A quote in the middle of an unquoted value does not open a string (found by the fuzzer:
+  // toml++ scans the code point after it, U+FBBF here, as part of the value).
+  EXPECT_EQ(error_of("s =-exl\"\xef\xae\xbf"),
+            "bad.toml:1:9: TOML syntax error: non-ASCII character outside a string or comment");
   EXPECT_EQ(error_of("s = \"\\\xc2\xa7\"\n"),
             "bad.toml:1:6: TOML syntax error: non-ASCII character after a backslash (not a TOML "
             "escape)");
@@ -381,7 +386,7 @@ TEST(ScenarioParse, BadWaypointsAndNoiseNameTheKey) {
                                  "goal = [5.0, 0.0], waypoints = " + list + " }"));
   };
   EXPECT_THAT(with_waypoints("[{ from = [2.0, 1.0], to = [2.0, 1.0] }]"),
-              HasSubstr("bad.toml:27: groups[0].agents[0].waypoints[0].to: segment end points "
+              HasSubstr("bad.toml:27:92: groups[0].agents[0].waypoints[0].to: segment end points "
                         "coincide"));
   EXPECT_THAT(with_waypoints("[{ from = [2.0, 1.0], too = [2.0, 2.0] }]"),
               HasSubstr("waypoints[0].too: unknown key (expected one of: from, to)"));
