@@ -12,83 +12,115 @@ std::optional<size_t> CsvTable::column(std::string_view name) const {
   return std::nullopt;
 }
 
+namespace {
+
+/// Splits a CSV text into records: RFC 4180 quoting, optional comment and blank-line skipping,
+/// line numbers for messages.
+class CsvScanner {
+ public:
+  CsvScanner(std::string_view text, std::string_view source, const CsvOptions& options)
+      : text_(text), source_(source), options_(options) {}
+
+  std::vector<CsvRecord> records() {
+    std::vector<CsvRecord> out;
+    while (i_ < text_.size())
+      if (!skip_comment_or_blank_line()) out.push_back(record());
+    return out;
+  }
+
+ private:
+  bool at_field_end() const {
+    return i_ >= text_.size() || text_[i_] == options_.delimiter || text_[i_] == '\n' ||
+           text_[i_] == '\r';
+  }
+
+  // At a record start: skips one comment or blank line when the options ask for it.
+  bool skip_comment_or_blank_line() {
+    const std::size_t n = text_.size();
+    if (options_.comment && text_[i_] == *options_.comment) {
+      while (i_ < n && text_[i_] != '\n')
+        ++i_;
+      if (i_ < n) ++i_;
+      ++line_;
+      return true;
+    }
+    if (options_.skip_blank_lines && (text_[i_] == '\n' || text_[i_] == '\r')) {
+      if (text_[i_] == '\r' && i_ + 1 < n && text_[i_ + 1] == '\n') ++i_;
+      ++i_;
+      ++line_;
+      return true;
+    }
+    return false;
+  }
+
+  CsvRecord record() {
+    CsvRecord record;
+    record.line = line_;
+    for (;;) {
+      record.fields.push_back(i_ < text_.size() && text_[i_] == '"' ? quoted_field()
+                                                                    : plain_field());
+      if (i_ >= text_.size()) return record;
+      if (text_[i_] == options_.delimiter) {
+        ++i_;
+        continue;
+      }
+      // A line end.
+      if (text_[i_] == '\r' && i_ + 1 < text_.size() && text_[i_ + 1] == '\n') ++i_;
+      ++i_;
+      ++line_;
+      return record;
+    }
+  }
+
+  std::string quoted_field() {
+    std::string field;
+    const long quote_line = line_;
+    ++i_;
+    for (;;) {
+      if (i_ >= text_.size())
+        throw InputError(std::string(source_), quote_line, "",
+                         "unterminated quoted field (file ends inside quotes)");
+      const char c = text_[i_];
+      if (c == '"') {
+        if (i_ + 1 < text_.size() && text_[i_ + 1] == '"') {
+          field.push_back('"');
+          i_ += 2;
+          continue;
+        }
+        ++i_;
+        break;
+      }
+      if (c == '\n') ++line_;
+      field.push_back(c);
+      ++i_;
+    }
+    // After a closing quote only a delimiter or a line end may follow.
+    if (!at_field_end())
+      throw InputError(std::string(source_), line_, "", "unexpected character after closing quote");
+    return field;
+  }
+
+  // A stray quote inside an unquoted field is kept as it is.
+  std::string plain_field() {
+    std::string field;
+    while (!at_field_end())
+      field.push_back(text_[i_++]);
+    return field;
+  }
+
+  std::string_view text_;
+  std::string_view source_;
+  const CsvOptions& options_;
+  std::size_t i_ = 0;
+  long line_ = 1;
+};
+
+}  // namespace
+
 std::vector<CsvRecord> parse_csv_records(std::string_view text, std::string_view source,
                                          const CsvOptions& options) {
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  std::vector<CsvRecord> records;
-  size_t i = 0;
-  long line = 1;
-  const size_t n = text.size();
-  while (i < n) {
-    // Record start: skip comment lines and blank lines.
-    if (options.comment && text[i] == *options.comment) {
-      while (i < n && text[i] != '\n')
-        ++i;
-      if (i < n) ++i;
-      ++line;
-      continue;
-    }
-    if (options.skip_blank_lines && (text[i] == '\n' || text[i] == '\r')) {
-      if (text[i] == '\r' && i + 1 < n && text[i + 1] == '\n') ++i;
-      ++i;
-      ++line;
-      continue;
-    }
-    CsvRecord record;
-    record.line = line;
-    std::string field;
-    bool record_done = false;
-    while (!record_done) {
-      field.clear();
-      if (i < n && text[i] == '"') {
-        const long quote_line = line;
-        ++i;
-        while (true) {
-          if (i >= n)
-            throw InputError(std::string(source), quote_line, "",
-                             "unterminated quoted field (file ends inside quotes)");
-          const char c = text[i];
-          if (c == '"') {
-            if (i + 1 < n && text[i + 1] == '"') {
-              field.push_back('"');
-              i += 2;
-              continue;
-            }
-            ++i;
-            break;
-          }
-          if (c == '\n') ++line;
-          field.push_back(c);
-          ++i;
-        }
-        // After a closing quote only a delimiter or a line end may follow.
-        if (i < n && text[i] != options.delimiter && text[i] != '\n' && text[i] != '\r')
-          throw InputError(std::string(source), line, "",
-                           "unexpected character after closing quote");
-      } else {
-        while (i < n && text[i] != options.delimiter && text[i] != '\n' && text[i] != '\r') {
-          if (text[i] == '"')
-            field.push_back('"');  // a stray quote inside an unquoted field
-          else
-            field.push_back(text[i]);
-          ++i;
-        }
-      }
-      record.fields.push_back(field);
-      if (i >= n) {
-        record_done = true;
-      } else if (text[i] == options.delimiter) {
-        ++i;
-      } else {  // line end
-        if (text[i] == '\r' && i + 1 < n && text[i + 1] == '\n') ++i;
-        ++i;
-        ++line;
-        record_done = true;
-      }
-    }
-    records.push_back(std::move(record));
-  }
-  return records;
+  return CsvScanner(text, source, options).records();
 }
 
 CsvTable parse_csv_table(std::string_view text, std::string_view source,
