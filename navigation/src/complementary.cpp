@@ -129,8 +129,8 @@ std::string fmt3(double v) {
 
 }  // namespace
 
-TableDominance table_dominance(const regression::Model& model) {
-  TableDominance t;
+regression::ModelCoefficients table_coefficients(const regression::Model& model) {
+  regression::ModelCoefficients t;
   t.intercept = model.coefficients.intercept;
   if (!std::isfinite(t.intercept))
     throw InputError(model.source, 0, "intercept", "expected a finite number");
@@ -148,18 +148,13 @@ TableDominance table_dominance(const regression::Model& model) {
     // The table's normalisation (to the rounding of its half ranges, e.g. (2.2 - 1.2) / 2 is not
     // exactly the 0.5 a model file holds): the coefficients are used as they are.
     if (same_up_to_rounding(m, info.default_value) && same_up_to_rounding(h, g)) {
-      t.coefficients[k] = d;
+      t.d[k] = d;
       continue;
     }
-    t.coefficients[k] = d * g / h;
+    t.d[k] = d * g / h;
     t.intercept += d * (info.default_value - m) / h;
   }
   return t;
-}
-
-double predict_dominance(const regression::Model& model, const MotionParameters& parameters) {
-  const TableDominance t = table_dominance(model);
-  return t.intercept + dot(t.coefficients, normalize_motion_parameters(parameters));
 }
 
 std::optional<double> desired_dominance(std::span<const ObservedPedestrian> pedestrians,
@@ -202,74 +197,96 @@ void validate(const RobotProfile& robot) {
   }
 }
 
+namespace {
+
+/// The complementary-parameter QP of one call, in normalised units.
+struct Problem {
+  regression::ModelCoefficients model;  ///< restated in the table's normalisation
+  MotionParameters x0{};                ///< the robot's nominal parameters
+  MotionParameters weights{};
+  Box box;
+  double desired = 0.0;  ///< d_des
+  double target = 0.0;   ///< d_des - intercept, what D · x must reach
+};
+
+ComplementarySolution finish(const Problem& p, const RelaxedResult& r, const Box& used) {
+  ComplementarySolution s;
+  s.normalized = r.x;
+  s.parameters = denormalize_motion_parameters(r.x);
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
+    // Keep the physical value inside its limits despite the round trip through x.
+    const double lo =
+        kMotionParameters[k].default_value + used.lo[k] * kMotionParameters[k].half_range();
+    const double hi =
+        kMotionParameters[k].default_value + used.hi[k] * kMotionParameters[k].half_range();
+    s.parameters[k] = std::clamp(s.parameters[k], std::min(lo, hi), std::max(lo, hi));
+  }
+  s.requested_dominance = p.desired;
+  s.achieved_dominance = p.model.intercept + dot(p.model.d, r.x);
+  s.reachable = r.reachable;
+  s.cost = cost_of(r.x, p.x0, p.weights);
+  s.multiplier = r.multiplier;
+  return s;
+}
+
+// Reachable beats unreachable; then the cheaper reachable one, or the one nearer d_des.
+bool better(const ComplementarySolution& s, const ComplementarySolution& chosen, double desired) {
+  const double gap = std::abs(s.achieved_dominance - desired);
+  const double best_gap = std::abs(chosen.achieved_dominance - desired);
+  return s.reachable != chosen.reachable ? s.reachable
+         : s.reachable                   ? s.cost < chosen.cost
+         : gap != best_gap               ? gap < best_gap
+                                         : s.cost < chosen.cost;
+}
+
+// Max Neighbors is an integer: every admissible integer (at most 40) is tried with the other
+// four solved exactly; the cheapest one that reaches d_des wins (nearest reach otherwise).
+ComplementarySolution solve_integer_neighbors(const Problem& p, const RobotProfile& robot) {
+  const auto& info = kMotionParameters[kMaxNeighborsIndex];
+  const double lo = std::max(robot.lower[kMaxNeighborsIndex], info.min);
+  const double hi = std::min(robot.upper[kMaxNeighborsIndex], info.max);
+  std::optional<ComplementarySolution> chosen;
+  double reach_min = std::numeric_limits<double>::infinity();
+  double reach_max = -std::numeric_limits<double>::infinity();
+  for (double n = std::ceil(lo); n <= std::floor(hi); n += 1.0) {
+    Box fixed = p.box;
+    fixed.lo[kMaxNeighborsIndex] = fixed.hi[kMaxNeighborsIndex] =
+        (n - info.default_value) / info.half_range();
+    const RelaxedResult r = solve_relaxed(p.model.d, p.x0, p.weights, fixed, p.target);
+    reach_min = std::min(reach_min, r.reach_min);
+    reach_max = std::max(reach_max, r.reach_max);
+    ComplementarySolution s = finish(p, r, fixed);
+    s.parameters[kMaxNeighborsIndex] = n;
+    if (!chosen || better(s, *chosen, p.desired)) chosen = s;
+  }
+  ComplementarySolution best = *chosen;
+  best.reachable_min = reach_min + p.model.intercept;
+  best.reachable_max = reach_max + p.model.intercept;
+  return best;
+}
+
+}  // namespace
+
 ComplementarySolution solve_complementary(const regression::Model& pdm_model,
                                           const RobotProfile& robot, double desired) {
-  const TableDominance model = table_dominance(pdm_model);
+  Problem p;
+  p.model = table_coefficients(pdm_model);
   validate(robot);
   if (!std::isfinite(desired)) throw InputError("", 0, "d_des", "expected a finite dominance");
-  const MotionParameters x0 = normalize_motion_parameters(robot.nominal);
-  const MotionParameters& d = model.coefficients;
-  const double target = desired - model.intercept;
-  const Box box = normalized_box(robot);
+  p.x0 = normalize_motion_parameters(robot.nominal);
+  p.weights = robot.weights;
+  p.box = normalized_box(robot);
+  p.desired = desired;
+  p.target = desired - p.model.intercept;
 
-  auto finish = [&](const RelaxedResult& r, const Box& used) {
-    ComplementarySolution s;
-    s.normalized = r.x;
-    s.parameters = denormalize_motion_parameters(r.x);
-    for (std::size_t k = 0; k < kMotionParameterCount; ++k) {
-      // Keep the physical value inside its limits despite the round trip through x.
-      const double lo =
-          kMotionParameters[k].default_value + used.lo[k] * kMotionParameters[k].half_range();
-      const double hi =
-          kMotionParameters[k].default_value + used.hi[k] * kMotionParameters[k].half_range();
-      s.parameters[k] = std::clamp(s.parameters[k], std::min(lo, hi), std::max(lo, hi));
-    }
-    s.requested_dominance = desired;
-    s.achieved_dominance = model.intercept + dot(d, r.x);
-    s.reachable = r.reachable;
-    s.cost = cost_of(r.x, x0, robot.weights);
-    s.multiplier = r.multiplier;
-    return s;
-  };
-
-  const RelaxedResult relaxed = solve_relaxed(d, x0, robot.weights, box, target);
-  ComplementarySolution best = finish(relaxed, box);
-  best.reachable_min = relaxed.reach_min + model.intercept;
-  best.reachable_max = relaxed.reach_max + model.intercept;
-
+  ComplementarySolution best;
   if (robot.integer_max_neighbors) {
-    // Max Neighbors is an integer: every admissible integer (at most 40) is tried with the other
-    // four solved exactly; the cheapest one that reaches d_des wins (nearest reach otherwise).
-    const auto& info = kMotionParameters[kMaxNeighborsIndex];
-    const double lo = std::max(robot.lower[kMaxNeighborsIndex], info.min);
-    const double hi = std::min(robot.upper[kMaxNeighborsIndex], info.max);
-    std::optional<ComplementarySolution> chosen;
-    double reach_min = std::numeric_limits<double>::infinity();
-    double reach_max = -std::numeric_limits<double>::infinity();
-    for (double n = std::ceil(lo); n <= std::floor(hi); n += 1.0) {
-      Box fixed = box;
-      fixed.lo[kMaxNeighborsIndex] = fixed.hi[kMaxNeighborsIndex] =
-          (n - info.default_value) / info.half_range();
-      const RelaxedResult r = solve_relaxed(d, x0, robot.weights, fixed, target);
-      reach_min = std::min(reach_min, r.reach_min);
-      reach_max = std::max(reach_max, r.reach_max);
-      ComplementarySolution s = finish(r, fixed);
-      s.parameters[kMaxNeighborsIndex] = n;
-      const double gap = std::abs(s.achieved_dominance - desired);
-      if (!chosen) {
-        chosen = s;
-        continue;
-      }
-      const double best_gap = std::abs(chosen->achieved_dominance - desired);
-      const bool better = s.reachable != chosen->reachable ? s.reachable
-                          : s.reachable                    ? s.cost < chosen->cost
-                          : gap != best_gap                ? gap < best_gap
-                                                           : s.cost < chosen->cost;
-      if (better) chosen = s;
-    }
-    best = *chosen;
-    best.reachable_min = reach_min + model.intercept;
-    best.reachable_max = reach_max + model.intercept;
+    best = solve_integer_neighbors(p, robot);
+  } else {
+    const RelaxedResult relaxed = solve_relaxed(p.model.d, p.x0, p.weights, p.box, p.target);
+    best = finish(p, relaxed, p.box);
+    best.reachable_min = relaxed.reach_min + p.model.intercept;
+    best.reachable_max = relaxed.reach_max + p.model.intercept;
   }
   if (!best.reachable)
     best.note = "d_des " + fmt3(desired) + " is outside the reachable range [" +

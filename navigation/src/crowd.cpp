@@ -4,41 +4,16 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <random>
 
 #include "pdm/common/error.h"
+#include "pdm/common/random.h"
+#include "pdm/common/stats.h"
 #include "pdm/common/text.h"
 #include "pdm/scenarios/scenario.h"
 #include "pdm/sim/world.h"
 
 namespace pdm::navigation {
 namespace {
-
-// Draws from raw 64-bit integers so that values do not depend on the standard library.
-struct Rng {
-  std::mt19937_64 engine;
-  explicit Rng(std::uint64_t seed) : engine(seed) {}
-  double uniform() { return static_cast<double>(engine() >> 11) * 0x1.0p-53; }
-  double normal() {
-    const double u1 = 1.0 - uniform();  // (0, 1]
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-  }
-};
-
-std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
-  std::uint64_t z = a * 0x9E3779B97F4A7C15ULL + b + 0x632BE59BD9B4E019ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 void check(bool ok, const std::string& field, const std::string& expected) {
   if (!ok) throw InputError("", 0, field, "expected " + expected);
@@ -155,235 +130,312 @@ sim::Vec2 guide_point(sim::Vec2 p, sim::Vec2 a, sim::Vec2 b, double lookahead_m)
   return {static_cast<float>(a.x + t * dx), static_cast<float>(a.y + t * dy)};
 }
 
-CrowdRun run_one(const scenarios::Scenario& sc, const Layout& layout, const CrowdSettings& s,
-                 const DominanceEstimator& estimator, std::uint64_t seed, bool keep_frames) {
-  CrowdRun run;
-  run.seed = seed;
-  const std::size_t n = sc.agents.size();
-  const double body = s.body_radius_m > 0.0 ? s.body_radius_m : sc.body_radius_m;
-  Rng noise(mix(seed, 0xF00D));
+// Random streams of one run (common/random.h's keyed streams under the run's seed).
+constexpr std::uint64_t kPedestrianStream = 1;  ///< index: agent, draw: parameter
+constexpr std::uint64_t kNoiseStream = 2;       ///< the tracking noise of the observations
+constexpr std::uint64_t kEstimatorStream = 3;   ///< index: the step of the update
 
-  // Pedestrians: parameters drawn per seed, their dominance from the model.
-  std::vector<sim::AgentSettings> settings(n);
-  std::vector<double> true_d(n, 0.0);
-  run.is_robot.assign(n, false);
-  for (std::size_t r : layout.robots)
-    run.is_robot[r] = true;
-  for (std::size_t i : layout.pedestrians) {
-    Rng draw(mix(seed, i + 1));
-    MotionParameters p{};
-    for (std::size_t k = 0; k < kMotionParameterCount; ++k)
-      p[k] = s.pedestrian_min[k] + (s.pedestrian_max[k] - s.pedestrian_min[k]) * draw.uniform();
-    p[1] = std::round(p[1]);
-    settings[i] = with_parameters(sc.agents[i].settings, p);
-    true_d[i] = std::clamp(predict_dominance(s.model, p), 0.0, 1.0);
-  }
-  // Robots start with their nominal parameters until the first estimate.
-  std::vector<double> robot_d(n, 0.0);
-  for (std::size_t r : layout.robots) {
-    settings[r] = with_parameters(sc.agents[r].settings, s.robot.nominal);
-    settings[r].max_speed_mps = static_cast<float>(s.robot_max_speed_mps);
-    settings[r].pref_speed_mps = std::min(settings[r].pref_speed_mps, settings[r].max_speed_mps);
-    robot_d[r] = predict_dominance(s.model, s.robot.nominal);
+/// What one robot accumulates over a run.
+struct RobotTally {
+  RobotRunMetrics metrics;
+  double path_m = 0.0;
+  sim::Vec2 end_position;
+  double gap_estimated_sum = 0.0, gap_true_sum = 0.0, bias_sum = 0.0;
+  int gap_count = 0;
+  double perceived = std::numeric_limits<double>::quiet_NaN();  ///< the estimator's view of it
+  double perceived_sum = 0.0;
+  int perceived_count = 0;
+  double d_des = std::numeric_limits<double>::quiet_NaN();  ///< smoothed d_des from estimates
+  int updates_done = 0;
+  double lag_sum = 0.0;
+  int lag_count = 0;
+};
+
+/// One seeded run: the world, the true and robot dominance values and every robot's tally. Each
+/// step runs the phases step (move and measure) -> observe -> estimate and re-plan -> record.
+class CrowdRunner {
+ public:
+  CrowdRunner(const scenarios::Scenario& sc, const Layout& layout, const CrowdSettings& s,
+              const DominanceEstimator& estimator, std::uint64_t seed, bool keep_frames)
+      : sc_(sc),
+        layout_(layout),
+        s_(s),
+        estimator_(estimator),
+        seed_(seed),
+        keep_frames_(keep_frames),
+        n_(sc.agents.size()),
+        body_m_(s.body_radius_m > 0.0 ? s.body_radius_m : sc.body_radius_m),
+        dt_(sc.time_step_s),
+        noise_(stream_seed(seed, kNoiseStream, 0)),
+        world_(sim::WorldSettings{sc.time_step_s, 1}),
+        tally_(layout.robots.size()) {
+    run_.seed = seed;
+    draw_agents();
+    build_world();
+    for (auto& t : tally_)
+      t.metrics.min_distance_m = std::numeric_limits<double>::infinity();
   }
 
-  sim::World world(sim::WorldSettings{sc.time_step_s, 1});
-  for (const auto& o : sc.obstacles)
-    world.add_obstacle(o.vertices);
-  std::vector<sim::AgentId> ids(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    ids[i] = world.add_agent(sc.agents[i].start, settings[i]);
-    if (sc.agents[i].goal) world.set_goal(ids[i], *sc.agents[i].goal);
+  CrowdRun run() {
+    const auto every = [&](double period) {
+      return std::max<std::int64_t>(1, std::llround(period / dt_));
+    };
+    const std::int64_t observe_steps = every(s_.observe_every_s);
+    const std::int64_t update_steps = every(s_.update_every_s);
+    const std::int64_t max_steps = std::llround(sc_.duration_limit_s / dt_);
+    window_.positions.assign(n_, {});
+    std::int64_t all_arrived_step = -1;
+    for (std::int64_t step = 1; step <= max_steps; ++step) {
+      const bool all_done = step_and_measure(step);
+      const double t = step * static_cast<double>(dt_);
+      if (step % observe_steps == 0) observe(t);
+      if (step % update_steps == 0 && window_.times_s.size() >= 3) estimate_and_replan(step, t);
+      if (step % observe_steps == 0) record(t, step % update_steps == 0);
+      if (all_done && all_arrived_step < 0) all_arrived_step = step;
+      if (all_arrived_step >= 0 &&
+          (step - all_arrived_step) * static_cast<double>(dt_) >= sc_.arrival_grace_s)
+        break;
+    }
+    return finish();
   }
 
-  const auto desired_for = [&](std::size_t r, const std::vector<double>& d) {
-    const sim::Vec2 pr = world.position(ids[r]);
-    const sim::Vec2 v = world.velocity(ids[r]);
-    const sim::Vec2 g = sc.agents[r].goal.value_or(pr);
+ private:
+  // Pedestrians: parameters drawn per seed, their dominance from the model. Robots start with
+  // their nominal parameters until the first estimate.
+  void draw_agents() {
+    settings_.resize(n_);
+    true_d_.assign(n_, 0.0);
+    robot_d_.assign(n_, 0.0);
+    run_.is_robot.assign(n_, false);
+    for (std::size_t r : layout_.robots)
+      run_.is_robot[r] = true;
+    for (std::size_t i : layout_.pedestrians) {
+      MotionParameters p{};
+      for (std::size_t k = 0; k < kMotionParameterCount; ++k)
+        p[k] = s_.pedestrian_min[k] + (s_.pedestrian_max[k] - s_.pedestrian_min[k]) *
+                                          keyed_uniform01(seed_, kPedestrianStream, i, k);
+      p[1] = std::round(p[1]);
+      settings_[i] = with_parameters(sc_.agents[i].settings, p);
+      true_d_[i] = std::clamp(s_.model.predict(p), 0.0, 1.0);
+    }
+    for (std::size_t r : layout_.robots) {
+      settings_[r] = with_parameters(sc_.agents[r].settings, s_.robot.nominal);
+      settings_[r].max_speed_mps = static_cast<float>(s_.robot_max_speed_mps);
+      settings_[r].pref_speed_mps =
+          std::min(settings_[r].pref_speed_mps, settings_[r].max_speed_mps);
+      robot_d_[r] = s_.model.predict(s_.robot.nominal);
+    }
+  }
+
+  void build_world() {
+    for (const auto& o : sc_.obstacles)
+      world_.add_obstacle(o.vertices);
+    ids_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      ids_[i] = world_.add_agent(sc_.agents[i].start, settings_[i]);
+      if (sc_.agents[i].goal) world_.set_goal(ids_[i], *sc_.agents[i].goal);
+    }
+  }
+
+  sim::Vec2 position(std::size_t agent) const { return world_.position(ids_[agent]); }
+
+  // d_des of robot `r` from dominance values `d` of the pedestrians around it.
+  double desired_for(std::size_t r, const std::vector<double>& d) const {
+    const sim::Vec2 pr = position(r);
+    const sim::Vec2 v = world_.velocity(ids_[r]);
+    const sim::Vec2 g = sc_.agents[r].goal.value_or(pr);
     const double heading =
         sim::abs_sq(v) > 1e-6F ? std::atan2(v.y, v.x) : std::atan2(g.y - pr.y, g.x - pr.x);
     std::vector<ObservedPedestrian> obs;
-    for (std::size_t i : layout.pedestrians) {
-      const sim::Vec2 pi = world.position(ids[i]);
+    for (std::size_t i : layout_.pedestrians) {
+      const sim::Vec2 pi = position(i);
       double bearing = std::atan2(pi.y - pr.y, pi.x - pr.x) - heading;
       bearing = std::remainder(bearing, 2.0 * std::numbers::pi);
       obs.push_back({d[i], distance(pi, pr), bearing});
     }
-    return desired_dominance(obs, s.weighting).value_or(0.5);
-  };
+    return desired_dominance(obs, s_.weighting).value_or(0.5);
+  }
 
-  const std::size_t nr = layout.robots.size();
-  std::vector<RobotRunMetrics> m(nr);
-  std::vector<double> path(nr, 0.0);
-  std::vector<sim::Vec2> end_position(nr);
-  std::vector<double> gap_est_sum(nr, 0.0), gap_true_sum(nr, 0.0), bias_sum(nr, 0.0);
-  std::vector<int> gap_count(nr, 0);
-  std::vector<double> perceived(nr, std::numeric_limits<double>::quiet_NaN());
-  std::vector<double> perceived_sum(nr, 0.0);
-  std::vector<int> perceived_count(nr, 0);
-  for (std::size_t j = 0; j < nr; ++j)
-    m[j].min_distance_m = std::numeric_limits<double>::infinity();
-  std::vector<double> d_des_est(nr, std::numeric_limits<double>::quiet_NaN());
-  std::vector<int> updates_done(nr, 0);
-  std::vector<double> lag_sum(nr, 0.0);
-  std::vector<int> lag_count(nr, 0);
-
-  ObservedWindow window;
-  const double dt = sc.time_step_s;
-  const auto every = [&](double period) {
-    return std::max<std::int64_t>(1, std::llround(period / dt));
-  };
-  const std::int64_t observe_steps = every(s.observe_every_s);
-  const std::int64_t update_steps = every(s.update_every_s);
-  const std::int64_t max_steps = std::llround(sc.duration_limit_s / dt);
-  window.positions.assign(n, {});
-  std::int64_t all_arrived_step = -1;
-
-  for (std::int64_t step = 1; step <= max_steps; ++step) {
+  // Steers the robots along their plan, steps the world and measures each robot; true when every
+  // robot has reached its goal.
+  bool step_and_measure(std::int64_t step) {
+    const std::size_t nr = layout_.robots.size();
     std::vector<sim::Vec2> before(nr);
     for (std::size_t j = 0; j < nr; ++j)
-      before[j] = world.position(ids[layout.robots[j]]);
-    if (s.guide_lookahead_m > 0.0)
-      for (std::size_t j = 0; j < nr; ++j)
-        if (!m[j].reached_goal)
-          world.set_goal(ids[layout.robots[j]],
-                         guide_point(before[j], sc.agents[layout.robots[j]].start,
-                                     *sc.agents[layout.robots[j]].goal, s.guide_lookahead_m));
-    world.step();
-    const double t = step * static_cast<double>(dt);
+      before[j] = position(layout_.robots[j]);
+    if (s_.guide_lookahead_m > 0.0)
+      for (std::size_t j = 0; j < nr; ++j) {
+        const auto& agent = sc_.agents[layout_.robots[j]];
+        if (!tally_[j].metrics.reached_goal)
+          world_.set_goal(ids_[layout_.robots[j]],
+                          guide_point(before[j], agent.start, *agent.goal, s_.guide_lookahead_m));
+      }
+    world_.step();
+    const double t = step * static_cast<double>(dt_);
     bool all_done = true;
     for (std::size_t j = 0; j < nr; ++j) {
-      const std::size_t r = layout.robots[j];
-      const sim::Vec2 pr = world.position(ids[r]);
-      if (!m[j].reached_goal) {
-        path[j] += distance(before[j], pr);
-        end_position[j] = pr;
-        m[j].max_path_deviation_m =
-            std::max(m[j].max_path_deviation_m,
-                     segment_distance(pr, sc.agents[r].start, *sc.agents[r].goal));
-      }
-      double nearest = std::numeric_limits<double>::infinity();
-      for (std::size_t i : layout.pedestrians)
-        nearest = std::min(nearest, distance(pr, world.position(ids[i])));
-      m[j].min_distance_m = std::min(m[j].min_distance_m, nearest);
-      if (nearest < 2.0 * body) m[j].collision = true;
-      if (nearest < kIntimateZoneM) m[j].intimate_time_s += dt;
-      if (nearest < kPersonalZoneM) m[j].personal_time_s += dt;
-      if (!m[j].reached_goal && distance(pr, *sc.agents[r].goal) <= sc.goal_tolerance_m) {
-        m[j].reached_goal = true;
-        m[j].time_to_goal_s = t;
-      }
-      all_done = all_done && m[j].reached_goal;
+      measure(j, before[j], t);
+      all_done = all_done && tally_[j].metrics.reached_goal;
     }
-
-    if (step % observe_steps == 0) {
-      window.times_s.push_back(t);
-      for (std::size_t i = 0; i < n; ++i) {
-        const sim::Vec2 p = world.position(ids[i]);
-        window.positions[i].push_back(
-            {p.x + s.noise_m * noise.normal(), p.y + s.noise_m * noise.normal()});
-      }
-      // Keep only the last window_s of observations.
-      std::size_t drop = 0;
-      while (drop < window.times_s.size() && window.times_s[drop] < t - s.window_s - 1e-9)
-        ++drop;
-      if (drop > 0) {
-        window.times_s.erase(window.times_s.begin(),
-                             window.times_s.begin() + static_cast<std::ptrdiff_t>(drop));
-        for (auto& track : window.positions)
-          track.erase(track.begin(), track.begin() + static_cast<std::ptrdiff_t>(drop));
-      }
-      if (keep_frames) {
-        run.frame_times_s.push_back(t);
-        std::vector<std::array<double, 2>> frame(n);
-        for (std::size_t i = 0; i < n; ++i)
-          frame[i] = {world.position(ids[i]).x, world.position(ids[i]).y};
-        run.frames.push_back(std::move(frame));
-      }
-    }
-
-    if (step % update_steps == 0 && window.times_s.size() >= 3) {
-      const std::vector<double> est =
-          estimator(window, mix(seed, static_cast<std::uint64_t>(step)));
-      if (est.size() != n)
-        throw RuntimeError("dominance estimator returned the wrong number of values");
-      if (t >= s.settle_s)
-        for (std::size_t i : layout.pedestrians) {
-          run.pedestrian_error_sum += est[i] - true_d[i];
-          run.pedestrian_abs_error_sum += std::abs(est[i] - true_d[i]);
-          ++run.pedestrian_error_count;
-        }
-      for (std::size_t j = 0; j < nr; ++j) {
-        const std::size_t r = layout.robots[j];
-        // The estimator also sees the robots: its estimate of a robot is how an observer running
-        // the same identification would perceive it (over the window, with its past parameters).
-        perceived[j] = est[r];
-        if (t >= s.settle_s) {
-          perceived_sum[j] += std::abs(est[r] - robot_d[r]);
-          ++perceived_count[j];
-        }
-        ++m[j].updates;
-        const double fresh = desired_for(r, est);
-        // Smoothing over updates (s.smoothing in (0, 1]; 1 = use the newest estimate only).
-        ++updates_done[j];
-        const double alpha = s.smoothing > 0.0 ? s.smoothing : 1.0 / updates_done[j];
-        d_des_est[j] =
-            std::isnan(d_des_est[j]) ? fresh : d_des_est[j] + alpha * (fresh - d_des_est[j]);
-        if (t >= s.settle_s) {  // how far the robot was from the new target before re-planning
-          lag_sum[j] += std::abs(robot_d[r] - d_des_est[j]);
-          ++lag_count[j];
-        }
-        const ComplementarySolution sol = solve_complementary(s.model, s.robot, d_des_est[j]);
-        if (!sol.reachable) ++m[j].unreachable_updates;
-        sim::AgentSettings next = with_parameters(settings[r], sol.parameters);
-        next.max_speed_mps = static_cast<float>(s.robot_max_speed_mps);
-        settings[r] = next;
-        world.set_agent_settings(ids[r], next);
-        robot_d[r] = sol.achieved_dominance;
-      }
-    }
-    if (step % observe_steps == 0) {
-      for (std::size_t j = 0; j < nr; ++j) {
-        const std::size_t r = layout.robots[j];
-        const double d_true = desired_for(r, true_d);
-        const double d_est = std::isnan(d_des_est[j]) ? d_true : d_des_est[j];
-        if (step % update_steps == 0 || t <= s.update_every_s)
-          run.samples.push_back({t, static_cast<int>(j), robot_d[r], d_est, d_true, perceived[j]});
-        if (t >= s.settle_s && !std::isnan(d_des_est[j])) {
-          gap_est_sum[j] += std::abs(robot_d[r] - d_des_est[j]);
-          gap_true_sum[j] += std::abs(robot_d[r] - d_true);
-          bias_sum[j] += d_des_est[j] - d_true;
-          ++gap_count[j];
-        }
-      }
-    }
-    if (all_done && all_arrived_step < 0) all_arrived_step = step;
-    if (all_arrived_step >= 0 &&
-        (step - all_arrived_step) * static_cast<double>(dt) >= sc.arrival_grace_s)
-      break;
+    return all_done;
   }
 
-  for (std::size_t j = 0; j < nr; ++j) {
-    const std::size_t r = layout.robots[j];
-    // SocNavBench's ratio: distance travelled / displacement (start to where the robot ended).
-    const double straight = distance(sc.agents[r].start, end_position[j]);
-    m[j].path_length_ratio = straight > 1e-6 ? path[j] / straight : 1.0;
-    if (!m[j].reached_goal)
-      m[j].remaining_distance_m = distance(end_position[j], *sc.agents[r].goal);
-    if (lag_count[j] > 0) m[j].gap_before_update = lag_sum[j] / lag_count[j];
-    if (gap_count[j] > 0) {
-      m[j].gap_estimated = gap_est_sum[j] / gap_count[j];
-      m[j].gap_true = gap_true_sum[j] / gap_count[j];
-      m[j].bias_true = bias_sum[j] / gap_count[j];
+  void measure(std::size_t j, sim::Vec2 before, double t) {
+    const std::size_t r = layout_.robots[j];
+    const auto& agent = sc_.agents[r];
+    RobotTally& y = tally_[j];
+    RobotRunMetrics& m = y.metrics;
+    const sim::Vec2 pr = position(r);
+    if (!m.reached_goal) {
+      y.path_m += distance(before, pr);
+      y.end_position = pr;
+      m.max_path_deviation_m =
+          std::max(m.max_path_deviation_m, segment_distance(pr, agent.start, *agent.goal));
     }
-    if (perceived_count[j] > 0) m[j].gap_perceived = perceived_sum[j] / perceived_count[j];
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t i : layout_.pedestrians)
+      nearest = std::min(nearest, distance(pr, position(i)));
+    m.min_distance_m = std::min(m.min_distance_m, nearest);
+    if (nearest < 2.0 * body_m_) m.collision = true;
+    if (nearest < kIntimateZoneM) m.intimate_time_s += dt_;
+    if (nearest < kPersonalZoneM) m.personal_time_s += dt_;
+    if (!m.reached_goal && distance(pr, *agent.goal) <= sc_.goal_tolerance_m) {
+      m.reached_goal = true;
+      m.time_to_goal_s = t;
+    }
   }
-  run.robots = std::move(m);
-  run.agent_dominance = true_d;
-  for (std::size_t r : layout.robots)
-    run.agent_dominance[r] = std::clamp(robot_d[r], 0.0, 1.0);
-  return run;
-}
+
+  // Noisy positions of every agent join the window; only the last window_s are kept.
+  void observe(double t) {
+    window_.times_s.push_back(t);
+    for (std::size_t i = 0; i < n_; ++i) {
+      const sim::Vec2 p = position(i);
+      window_.positions[i].push_back(
+          {p.x + s_.noise_m * noise_.normal(), p.y + s_.noise_m * noise_.normal()});
+    }
+    std::size_t drop = 0;
+    while (drop < window_.times_s.size() && window_.times_s[drop] < t - s_.window_s - 1e-9)
+      ++drop;
+    if (drop > 0) {
+      window_.times_s.erase(window_.times_s.begin(),
+                            window_.times_s.begin() + static_cast<std::ptrdiff_t>(drop));
+      for (auto& track : window_.positions)
+        track.erase(track.begin(), track.begin() + static_cast<std::ptrdiff_t>(drop));
+    }
+    if (keep_frames_) {
+      run_.frame_times_s.push_back(t);
+      std::vector<std::array<double, 2>> frame(n_);
+      for (std::size_t i = 0; i < n_; ++i)
+        frame[i] = {position(i).x, position(i).y};
+      run_.frames.push_back(std::move(frame));
+    }
+  }
+
+  void estimate_and_replan(std::int64_t step, double t) {
+    const std::vector<double> est =
+        estimator_(window_, stream_seed(seed_, kEstimatorStream, static_cast<std::uint64_t>(step)));
+    if (est.size() != n_)
+      throw RuntimeError("dominance estimator returned the wrong number of values");
+    if (t >= s_.settle_s)
+      for (std::size_t i : layout_.pedestrians) {
+        run_.pedestrian_error_sum += est[i] - true_d_[i];
+        run_.pedestrian_abs_error_sum += std::abs(est[i] - true_d_[i]);
+        ++run_.pedestrian_error_count;
+      }
+    for (std::size_t j = 0; j < layout_.robots.size(); ++j)
+      replan(j, est, t);
+  }
+
+  void replan(std::size_t j, const std::vector<double>& est, double t) {
+    const std::size_t r = layout_.robots[j];
+    RobotTally& y = tally_[j];
+    // The estimator also sees the robots: its estimate of a robot is how an observer running the
+    // same identification would perceive it (over the window, with its past parameters).
+    y.perceived = est[r];
+    if (t >= s_.settle_s) {
+      y.perceived_sum += std::abs(est[r] - robot_d_[r]);
+      ++y.perceived_count;
+    }
+    ++y.metrics.updates;
+    const double fresh = desired_for(r, est);
+    // Smoothing over updates (s.smoothing in (0, 1]; 1 = use the newest estimate only).
+    ++y.updates_done;
+    const double alpha = s_.smoothing > 0.0 ? s_.smoothing : 1.0 / y.updates_done;
+    y.d_des = std::isnan(y.d_des) ? fresh : y.d_des + alpha * (fresh - y.d_des);
+    if (t >= s_.settle_s) {  // how far the robot was from the new target before re-planning
+      y.lag_sum += std::abs(robot_d_[r] - y.d_des);
+      ++y.lag_count;
+    }
+    const ComplementarySolution sol = solve_complementary(s_.model, s_.robot, y.d_des);
+    if (!sol.reachable) ++y.metrics.unreachable_updates;
+    sim::AgentSettings next = with_parameters(settings_[r], sol.parameters);
+    next.max_speed_mps = static_cast<float>(s_.robot_max_speed_mps);
+    settings_[r] = next;
+    world_.set_agent_settings(ids_[r], next);
+    robot_d_[r] = sol.achieved_dominance;
+  }
+
+  // Complementarity samples (at updates and during the first update period) and the gaps.
+  void record(double t, bool update_step) {
+    for (std::size_t j = 0; j < layout_.robots.size(); ++j) {
+      const std::size_t r = layout_.robots[j];
+      RobotTally& y = tally_[j];
+      const double d_true = desired_for(r, true_d_);
+      const double d_est = std::isnan(y.d_des) ? d_true : y.d_des;
+      if (update_step || t <= s_.update_every_s)
+        run_.samples.push_back({t, static_cast<int>(j), robot_d_[r], d_est, d_true, y.perceived});
+      if (t >= s_.settle_s && !std::isnan(y.d_des)) {
+        y.gap_estimated_sum += std::abs(robot_d_[r] - y.d_des);
+        y.gap_true_sum += std::abs(robot_d_[r] - d_true);
+        y.bias_sum += y.d_des - d_true;
+        ++y.gap_count;
+      }
+    }
+  }
+
+  CrowdRun finish() {
+    for (std::size_t j = 0; j < layout_.robots.size(); ++j) {
+      const std::size_t r = layout_.robots[j];
+      RobotTally& y = tally_[j];
+      RobotRunMetrics& m = y.metrics;
+      // SocNavBench's ratio: distance travelled / displacement (start to where the robot ended).
+      const double straight = distance(sc_.agents[r].start, y.end_position);
+      m.path_length_ratio = straight > 1e-6 ? y.path_m / straight : 1.0;
+      if (!m.reached_goal) m.remaining_distance_m = distance(y.end_position, *sc_.agents[r].goal);
+      if (y.lag_count > 0) m.gap_before_update = y.lag_sum / y.lag_count;
+      if (y.gap_count > 0) {
+        m.gap_estimated = y.gap_estimated_sum / y.gap_count;
+        m.gap_true = y.gap_true_sum / y.gap_count;
+        m.bias_true = y.bias_sum / y.gap_count;
+      }
+      if (y.perceived_count > 0) m.gap_perceived = y.perceived_sum / y.perceived_count;
+      run_.robots.push_back(m);
+    }
+    run_.agent_dominance = true_d_;
+    for (std::size_t r : layout_.robots)
+      run_.agent_dominance[r] = std::clamp(robot_d_[r], 0.0, 1.0);
+    return std::move(run_);
+  }
+
+  const scenarios::Scenario& sc_;
+  const Layout& layout_;
+  const CrowdSettings& s_;
+  const DominanceEstimator& estimator_;
+  std::uint64_t seed_;
+  bool keep_frames_;
+  std::size_t n_;
+  double body_m_;
+  double dt_;
+  Rng noise_;
+  sim::World world_;
+  std::vector<sim::AgentId> ids_;
+  std::vector<sim::AgentSettings> settings_;
+  std::vector<double> true_d_;
+  std::vector<double> robot_d_;
+  std::vector<RobotTally> tally_;
+  ObservedWindow window_;
+  CrowdRun run_;
+};
 
 }  // namespace
 
@@ -396,12 +448,9 @@ RobotProfile CrowdSettings::default_robot_profile() {
   return p;
 }
 
-CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSettings& settings,
-                       const DominanceEstimator& estimator) {
-  validate(settings);
-  scenarios::Scenario sc = scenarios::load_scenario(scenario_path);
-  drop_unused_robots(sc, settings.robots);
-  const Layout layout = layout_of(sc, settings.robots);
+namespace {
+
+CrowdSummary describe_scene(const scenarios::Scenario& sc, const CrowdSettings& settings) {
   CrowdSummary out;
   out.scenario = sc.name;
   out.runs = settings.seeds;
@@ -413,69 +462,105 @@ CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSe
       polygon.push_back({v.x, v.y});
     out.obstacles.push_back(std::move(polygon));
   }
-  out.runs_detail.resize(static_cast<std::size_t>(settings.seeds));
-  // Each seed is independent and writes its own slot: results do not depend on the thread count.
+  return out;
+}
+
+// Each seed is independent and writes its own slot: results do not depend on the thread count.
+std::vector<CrowdRun> run_seeds(const scenarios::Scenario& sc, const Layout& layout,
+                                const CrowdSettings& settings,
+                                const DominanceEstimator& estimator) {
+  std::vector<CrowdRun> runs(static_cast<std::size_t>(settings.seeds));
   std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(settings.threads)
   for (int k = 0; k < settings.seeds; ++k) {
     try {
-      out.runs_detail[static_cast<std::size_t>(k)] =
-          run_one(sc, layout, settings, estimator,
-                  settings.first_seed + static_cast<std::uint64_t>(k), k == 0);
+      runs[static_cast<std::size_t>(k)] =
+          CrowdRunner(sc, layout, settings, estimator,
+                      settings.first_seed + static_cast<std::uint64_t>(k), k == 0)
+              .run();
     } catch (...) {
 #pragma omp critical
       if (!failure) failure = std::current_exception();
     }
   }
   if (failure) std::rethrow_exception(failure);
+  return runs;
+}
 
+/// Sums over every robot-run, for the summary's means.
+struct RobotRunTotals {
   std::vector<double> times, ratios, mins;
   double intimate = 0, personal = 0, gap_e = 0, gap_t = 0, gap_l = 0, bias = 0, gap_p = 0;
+  int robot_runs = 0, successes = 0, collisions = 0;
+
+  void add(const RobotRunMetrics& r, CrowdSummary& out) {
+    ++robot_runs;
+    successes += r.reached_goal ? 1 : 0;
+    collisions += r.collision ? 1 : 0;
+    if (r.reached_goal) {
+      times.push_back(r.time_to_goal_s);
+      ratios.push_back(r.path_length_ratio);
+    }
+    mins.push_back(r.min_distance_m);
+    out.min_distance_min_m = std::min(out.min_distance_min_m, r.min_distance_m);
+    intimate += r.intimate_time_s;
+    personal += r.personal_time_s;
+    gap_e += r.gap_estimated;
+    gap_t += r.gap_true;
+    gap_l += r.gap_before_update;
+    bias += r.bias_true;
+    gap_p += r.gap_perceived;
+    out.updates += r.updates;
+    out.gap_true_max = std::max(out.gap_true_max, r.gap_true);
+    out.unreachable_updates += r.unreachable_updates;
+  }
+
+  void write_to(CrowdSummary& out) const {
+    out.success_rate = double(successes) / robot_runs;
+    out.collision_rate = double(collisions) / robot_runs;
+    out.time_to_goal_median_s = median(times);
+    out.path_length_ratio_median = median(ratios);
+    out.min_distance_median_m = median(mins);
+    out.intimate_time_mean_s = intimate / robot_runs;
+    out.personal_time_mean_s = personal / robot_runs;
+    out.gap_estimated_mean = gap_e / robot_runs;
+    out.gap_true_mean = gap_t / robot_runs;
+    out.gap_before_update_mean = gap_l / robot_runs;
+    out.bias_true_mean = bias / robot_runs;
+    out.gap_perceived_mean = gap_p / robot_runs;
+  }
+};
+
+void summarise(CrowdSummary& out) {
+  RobotRunTotals totals;
   double ped_err = 0, ped_abs = 0;
-  int robot_runs = 0, successes = 0, collisions = 0, ped_count = 0;
+  int ped_count = 0;
   out.min_distance_min_m = std::numeric_limits<double>::infinity();
   for (const auto& run : out.runs_detail) {
     ped_err += run.pedestrian_error_sum;
     ped_abs += run.pedestrian_abs_error_sum;
     ped_count += run.pedestrian_error_count;
-    for (const auto& r : run.robots) {
-      ++robot_runs;
-      successes += r.reached_goal ? 1 : 0;
-      collisions += r.collision ? 1 : 0;
-      if (r.reached_goal) {
-        times.push_back(r.time_to_goal_s);
-        ratios.push_back(r.path_length_ratio);
-      }
-      mins.push_back(r.min_distance_m);
-      out.min_distance_min_m = std::min(out.min_distance_min_m, r.min_distance_m);
-      intimate += r.intimate_time_s;
-      personal += r.personal_time_s;
-      gap_e += r.gap_estimated;
-      gap_t += r.gap_true;
-      gap_l += r.gap_before_update;
-      bias += r.bias_true;
-      gap_p += r.gap_perceived;
-      out.updates += r.updates;
-      out.gap_true_max = std::max(out.gap_true_max, r.gap_true);
-      out.unreachable_updates += r.unreachable_updates;
-    }
+    for (const auto& r : run.robots)
+      totals.add(r, out);
   }
-  out.success_rate = double(successes) / robot_runs;
-  out.collision_rate = double(collisions) / robot_runs;
-  out.time_to_goal_median_s = median(times);
-  out.path_length_ratio_median = median(ratios);
-  out.min_distance_median_m = median(mins);
-  out.intimate_time_mean_s = intimate / robot_runs;
-  out.personal_time_mean_s = personal / robot_runs;
-  out.gap_estimated_mean = gap_e / robot_runs;
-  out.gap_true_mean = gap_t / robot_runs;
-  out.gap_before_update_mean = gap_l / robot_runs;
-  out.bias_true_mean = bias / robot_runs;
-  out.gap_perceived_mean = gap_p / robot_runs;
+  totals.write_to(out);
   if (ped_count > 0) {
     out.pedestrian_error_mean = ped_err / ped_count;
     out.pedestrian_abs_error_mean = ped_abs / ped_count;
   }
+}
+
+}  // namespace
+
+CrowdSummary run_crowd(const std::filesystem::path& scenario_path, const CrowdSettings& settings,
+                       const DominanceEstimator& estimator) {
+  validate(settings);
+  scenarios::Scenario sc = scenarios::load_scenario(scenario_path);
+  drop_unused_robots(sc, settings.robots);
+  const Layout layout = layout_of(sc, settings.robots);
+  CrowdSummary out = describe_scene(sc, settings);
+  out.runs_detail = run_seeds(sc, layout, settings, estimator);
+  summarise(out);
   return out;
 }
 

@@ -108,14 +108,41 @@ struct Rollout {
   double min_clearance_m = std::numeric_limits<double>::infinity();
 };
 
+// Speed, lane, heading, comfort and manoeuvre terms of one rollout step; `reach` is the body's
+// lateral half extent.
+double comfort_cost(const VehicleState& s, Control u, double v_ref, double reach,
+                    const CrossingScenario& sc, const PlannerSettings& pl) {
+  const VehicleSpec& spec = sc.vehicle;
+  const Road& road = sc.road;
+  const double v_des = sc.vehicle_speed_mps;
+  const double accel_limit = u.accel_mps2 >= 0 ? spec.max_accel_mps2 : spec.max_brake_mps2;
+  const double lateral = s.y - road.lane_center_y_m;
+  const double yaw_rate = s.speed_mps * std::tan(u.steer_rad) / spec.wheelbase_m;
+  double step_cost = pl.w_speed * std::pow((s.speed_mps - v_ref) / v_des, 2) +
+                     pl.w_lateral * std::pow(lateral / road.lane_half_width_m, 2) +
+                     pl.w_heading * s.heading_rad * s.heading_rad +
+                     pl.w_accel * std::pow(u.accel_mps2 / accel_limit, 2) +
+                     pl.w_yaw * std::pow(yaw_rate / 0.5, 2);
+  if (std::abs(lateral) + reach > road.lane_half_width_m) step_cost += pl.w_lane;
+  return step_cost;
+}
+
+// The speed the cost tracks: the desired speed, or while yielding the comfortable stopping
+// profile to the stop line (0 at the line).
+double reference_speed(const VehicleState& s, bool yielding, double stop_line_x,
+                       const CrossingScenario& sc, const PlannerSettings& pl) {
+  const double v_des = sc.vehicle_speed_mps;
+  if (!yielding) return v_des;
+  const double to_line_m = std::max(0.0, stop_line_x - (s.x + 0.5 * sc.vehicle.length_m));
+  return std::min(v_des, std::sqrt(2.0 * pl.comfort_brake_mps2 * to_line_m));
+}
+
 Rollout evaluate(const VehicleState& start, Control u, double prev_accel,
                  const CrossingScenario& sc, const CrossingCase& c,
                  const std::vector<double>& predicted_y, const PlannerSettings& pl) {
   const VehicleSpec& spec = sc.vehicle;
   const Road& road = sc.road;
   const double dt = sc.time_step_s;
-  const double v_des = sc.vehicle_speed_mps;
-  const double accel_limit = u.accel_mps2 >= 0 ? spec.max_accel_mps2 : spec.max_brake_mps2;
   const double ped_weight = pl.c_ped * std::exp(-pl.safety_s * c.dominance);
   // Crossing rule: a vehicle still before the stop line does not pass it while a pedestrian is
   // (predicted to be) on the road. A vehicle already past it is committed.
@@ -126,8 +153,8 @@ Rollout evaluate(const VehicleState& start, Control u, double prev_accel,
   // first step, so a feasible control always remains at the next re-plan), and the speed term
   // tracks the comfortable stopping profile to the line (0 at the line): a full stop is the
   // cheapest way to wait, a crawl towards the pedestrian's path costs more than standing.
-  // Without stop_at_line the older rule applies: the rollout, its control held over the whole
-  // horizon, may not pass the line, which only allows ever slower approaches (a crawl).
+  // Without stop_at_line the rollout, its control held over the whole horizon, may not pass the
+  // line, which only allows ever slower approaches (a crawl).
   const bool yielding = rule_applies && pl.stop_at_line &&
                         std::any_of(predicted_y.begin(), predicted_y.end(),
                                     [&](double py) { return std::abs(py) < road.half_width_m; });
@@ -137,23 +164,12 @@ Rollout evaluate(const VehicleState& start, Control u, double prev_accel,
   VehicleState s = start;
   for (double py : predicted_y) {
     s = advance(s, u, spec, dt);
-    const double lateral = s.y - road.lane_center_y_m;
-    const double yaw_rate = s.speed_mps * std::tan(u.steer_rad) / spec.wheelbase_m;
     // Body corners' lateral reach (small heading): half width plus the heading's sweep.
     const double reach =
         0.5 * spec.width_m + 0.5 * spec.length_m * std::abs(std::sin(s.heading_rad));
     if (std::abs(s.y) + reach > road.half_width_m) return {false, 0.0, 0.0};
-    double v_ref = v_des;
-    if (yielding) {
-      const double to_line_m = std::max(0.0, stop_line_x - (s.x + 0.5 * spec.length_m));
-      v_ref = std::min(v_des, std::sqrt(2.0 * pl.comfort_brake_mps2 * to_line_m));
-    }
-    double step_cost = pl.w_speed * std::pow((s.speed_mps - v_ref) / v_des, 2) +
-                       pl.w_lateral * std::pow(lateral / road.lane_half_width_m, 2) +
-                       pl.w_heading * s.heading_rad * s.heading_rad +
-                       pl.w_accel * std::pow(u.accel_mps2 / accel_limit, 2) +
-                       pl.w_yaw * std::pow(yaw_rate / 0.5, 2);
-    if (std::abs(lateral) + reach > road.lane_half_width_m) step_cost += pl.w_lane;
+    double step_cost =
+        comfort_cost(s, u, reference_speed(s, yielding, stop_line_x, sc, pl), reach, sc, pl);
     const Point2 ped{road.crossing_x_m, py};
     const double gap = clearance(s, spec, ped);
     // Hard envelope: the body plus the distance needed to stop at a comfortable deceleration
@@ -256,10 +272,9 @@ CrossingScenario default_crossing_scenario() {
   const MotionParameters dominant{15.0, 5.0, 2.0, 1.0, 1.4};
   const MotionParameters submissive{15.0, 25.0, 20.0, 0.5, 1.2};
   const regression::Model paper = regression::paper_model();
+  sc.cases.push_back(timed("dominant", std::clamp(paper.predict(dominant), 0.0, 1.0), dominant[4]));
   sc.cases.push_back(
-      timed("dominant", std::clamp(predict_dominance(paper, dominant), 0.0, 1.0), dominant[4]));
-  sc.cases.push_back(timed("submissive", std::clamp(predict_dominance(paper, submissive), 0.0, 1.0),
-                           submissive[4]));
+      timed("submissive", std::clamp(paper.predict(submissive), 0.0, 1.0), submissive[4]));
   return sc;
 }
 
@@ -307,6 +322,52 @@ void validate(const CrossingScenario& sc, const PlannerSettings& pl) {
   }
 }
 
+namespace {
+
+// What one step of a crossing run adds to the result: clearance, speeds before the crossing,
+// standstill, and when the vehicle and the pedestrian are through.
+void measure_step(CrossingResult& res, const VehicleState& v, double ped_y, double t,
+                  const CrossingScenario& sc, const CrossingCase& c, const PlannerSettings& pl) {
+  const double gap = clearance(v, sc.vehicle, {sc.road.crossing_x_m, ped_y});
+  res.min_clearance_m = std::min(res.min_clearance_m, gap);
+  res.collision = res.collision || gap < c.body_radius_m;
+  res.max_lateral_offset_m =
+      std::max(res.max_lateral_offset_m, std::abs(v.y - sc.road.lane_center_y_m));
+  res.trace.push_back({t, v.x, v.y, v.heading_rad, v.speed_mps, ped_y});
+  const double front_gap_m = sc.road.crossing_x_m - (v.x + 0.5 * sc.vehicle.length_m);
+  if (front_gap_m > 0.0) {
+    res.min_speed_before_crossing_mps = std::min(res.min_speed_before_crossing_mps, v.speed_mps);
+    if (v.speed_mps < pl.standstill_mps) {
+      res.standstill_time_s += sc.time_step_s;
+      if (res.stop_gap_m < 0.0) res.stop_gap_m = front_gap_m;
+    }
+  }
+  if (res.vehicle_clear_time_s < 0 &&
+      v.x - 0.5 * sc.vehicle.length_m > sc.road.crossing_x_m + c.body_radius_m)
+    res.vehicle_clear_time_s = t;
+  const double lane_far_edge = sc.road.lane_center_y_m + direction(c) * sc.road.lane_half_width_m;
+  if (res.pedestrian_cleared_lane_time_s < 0 &&
+      past(ped_y, lane_far_edge + direction(c) * c.body_radius_m, direction(c)))
+    res.pedestrian_cleared_lane_time_s = t;
+  if (res.pedestrian_cross_time_s < 0 &&
+      past(ped_y, -wait_line_y(sc.road, c) - direction(c) * sc.road.kerb_wait_offset_m,
+           direction(c)))
+    res.pedestrian_cross_time_s = t;
+}
+
+// "stop" = the vehicle yields: the pedestrian is through the vehicle's lane before the vehicle
+// has passed the crossing. "continue" = the vehicle passes first.
+Decision decide(const CrossingResult& res) {
+  const bool ped_first = res.pedestrian_cleared_lane_time_s >= 0 &&
+                         (res.vehicle_clear_time_s < 0 ||
+                          res.pedestrian_cleared_lane_time_s < res.vehicle_clear_time_s);
+  return !ped_first                    ? Decision::continue_
+         : res.standstill_time_s > 0.0 ? Decision::stop
+                                       : Decision::slow;
+}
+
+}  // namespace
+
 CrossingResult run_crossing(const CrossingScenario& sc, const CrossingCase& c,
                             const PlannerSettings& pl) {
   validate(sc, pl);
@@ -331,42 +392,10 @@ CrossingResult run_crossing(const CrossingScenario& sc, const CrossingCase& c,
     v = advance(v, u, sc.vehicle, sc.time_step_s);
     ped_y = next_ped_y;
     prev_accel = u.accel_mps2;
-
-    const double gap = clearance(v, sc.vehicle, {sc.road.crossing_x_m, ped_y});
-    res.min_clearance_m = std::min(res.min_clearance_m, gap);
-    res.collision = res.collision || gap < c.body_radius_m;
-    res.max_lateral_offset_m =
-        std::max(res.max_lateral_offset_m, std::abs(v.y - sc.road.lane_center_y_m));
-    res.trace.push_back({t, v.x, v.y, v.heading_rad, v.speed_mps, ped_y});
-    const double front_gap_m = sc.road.crossing_x_m - (v.x + 0.5 * sc.vehicle.length_m);
-    if (front_gap_m > 0.0) {
-      res.min_speed_before_crossing_mps = std::min(res.min_speed_before_crossing_mps, v.speed_mps);
-      if (v.speed_mps < pl.standstill_mps) {
-        res.standstill_time_s += sc.time_step_s;
-        if (res.stop_gap_m < 0.0) res.stop_gap_m = front_gap_m;
-      }
-    }
-    if (res.vehicle_clear_time_s < 0 &&
-        v.x - 0.5 * sc.vehicle.length_m > sc.road.crossing_x_m + c.body_radius_m)
-      res.vehicle_clear_time_s = t;
-    const double lane_far_edge = sc.road.lane_center_y_m + direction(c) * sc.road.lane_half_width_m;
-    if (res.pedestrian_cleared_lane_time_s < 0 &&
-        past(ped_y, lane_far_edge + direction(c) * c.body_radius_m, direction(c)))
-      res.pedestrian_cleared_lane_time_s = t;
-    if (res.pedestrian_cross_time_s < 0 &&
-        past(ped_y, -wait_line_y(sc.road, c) - direction(c) * sc.road.kerb_wait_offset_m,
-             direction(c)))
-      res.pedestrian_cross_time_s = t;
+    measure_step(res, v, ped_y, t, sc, c, pl);
     if (res.vehicle_clear_time_s >= 0 && res.pedestrian_cross_time_s >= 0) break;
   }
-  // "stop" = the vehicle yields: the pedestrian is through the vehicle's lane before the vehicle
-  // has passed the crossing. "continue" = the vehicle passes first.
-  const bool ped_first = res.pedestrian_cleared_lane_time_s >= 0 &&
-                         (res.vehicle_clear_time_s < 0 ||
-                          res.pedestrian_cleared_lane_time_s < res.vehicle_clear_time_s);
-  res.decision = !ped_first                    ? Decision::continue_
-                 : res.standstill_time_s > 0.0 ? Decision::stop
-                                               : Decision::slow;
+  res.decision = decide(res);
   return res;
 }
 
@@ -380,6 +409,10 @@ std::vector<CrossingResult> sweep_safety(const CrossingScenario& sc, const Plann
       out.push_back(run_crossing(sc, c, p));
   }
   return out;
+}
+
+std::vector<double> default_safety_sweep() {
+  return {0.0, 0.25, 0.5, 0.75, 1.0};
 }
 
 VehicleReport run_vehicle_report(const std::filesystem::path& scenario_path,

@@ -81,8 +81,6 @@ void bind_navigation(py::module_& m) {
       .def_readonly("reachable_max", &ComplementarySolution::reachable_max)
       .def_readonly("cost", &ComplementarySolution::cost)
       .def_readonly("note", &ComplementarySolution::note);
-  m.def("predict_dominance", &navigation::predict_dominance, py::arg("model"),
-        py::arg("parameters"));
   m.def(
       "solve_complementary",
       [](const regression::Model& model, const RobotProfile& robot, double d_des) {

@@ -185,17 +185,21 @@ TEST(Complementary, ModelWithItsOwnNormalisationIsConvertedExactly) {
   model.half_ranges = {5.0, 10.0, 6.0, 0.5, 0.4};
   model.coefficients.intercept = 0.1;
   const MotionParameters p{20.0, 7.0, 5.0, 0.6, 1.5};
-  EXPECT_NEAR(predict_dominance(model, p), model.predict(p), 1e-12);
+  const auto restated = table_coefficients(model);
+  double restated_d = restated.intercept;
+  for (std::size_t k = 0; k < kMotionParameterCount; ++k)
+    restated_d += restated.d[k] * normalize_motion_parameters(p)[k];
+  EXPECT_NEAR(restated_d, model.predict(p), 1e-12);
   const auto s = solve_complementary(model, RobotProfile{}, 0.3);
   ASSERT_TRUE(s.reachable) << s.note;
   EXPECT_NEAR(model.predict(s.parameters), 0.3, 1e-9);
   EXPECT_NEAR(s.achieved_dominance, 0.3, 1e-9);
   // The table's own normalisation: the coefficients are taken bit for bit.
-  const auto paper = table_dominance(regression::paper_model());
-  EXPECT_EQ(paper.coefficients, regression::paper_model().coefficients.d);
+  const auto paper = table_coefficients(regression::paper_model());
+  EXPECT_EQ(paper.d, regression::paper_model().coefficients.d);
   EXPECT_EQ(paper.intercept, 0.0);
   model.half_ranges[2] = 0.0;
-  EXPECT_THROW(table_dominance(model), InputError);
+  EXPECT_THROW(table_coefficients(model), InputError);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 #pragma once
-// Complementary robot parameters (paper, "Socially-Aware Robot Navigation"; DESIGN.md §3):
+// Complementary robot parameters (paper, "Socially-Aware Robot Navigation"; docs/navigation.md §1):
 //   d_des = mean_i (1 - d_i)                       (optionally weighted, the paper's future work)
 //   P_des = argmin c_robot(P)  s.t.  D · x(P) = d_des,  P inside the parameter box,
 // with c_robot(P) = sum_k w_k (x_k - x0_k)^2 in normalised units x = (P - default) / half_range.
@@ -19,17 +19,11 @@ namespace pdm::navigation {
 /// file with its own defaults m and half ranges h gives D'_k = D_k g_k / h_k and
 /// b' = b + sum_k D_k (t_k - m_k) / h_k (t, g: the table's defaults and half ranges). For a model
 /// with the table's normalisation (the paper's, every `pdm fit` model; equal to 1e-12 relative,
-/// the rounding of the table's half ranges) D' = D and b' = b exactly.
-struct TableDominance {
-  MotionParameters coefficients{};
-  double intercept = 0.0;
-};
+/// the rounding of the table's half ranges) D' = D and b' = b exactly. The model itself is
+/// evaluated with regression::Model::predict; this restatement is what the QP below needs.
 /// Throws pdm::InputError naming the model when a coefficient, default or half range is not
 /// finite or a half range is not > 0.
-TableDominance table_dominance(const regression::Model& model);
-
-/// d = b' + D' · normalize(P) (= the model's own raw prediction), not clamped.
-double predict_dominance(const regression::Model& model, const MotionParameters& parameters);
+regression::ModelCoefficients table_coefficients(const regression::Model& model);
 
 /// Optional weighting of pedestrians when forming d_des (the paper weights all equally).
 struct DesiredDominanceWeighting {

@@ -149,6 +149,8 @@ struct VehicleReport {
   std::vector<CrossingResult> chosen;  ///< at planner.safety_s
   std::vector<CrossingResult> sweep;   ///< s-major, then case order
 };
+/// The s values of the sweep `pdm vehicle` and the reproduce pipeline run: 0, 0.25, ..., 1.
+std::vector<double> default_safety_sweep();
 /// Loads `scenario_path` (or uses default_crossing_scenario() when empty) and runs everything.
 VehicleReport run_vehicle_report(const std::filesystem::path& scenario_path,
                                  const PlannerSettings& planner,
