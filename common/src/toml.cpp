@@ -47,7 +47,7 @@ class UnsafeTomlScanner {
           multi_line_basic(c);
           break;
         case State::ml_literal:
-          if (starts("'''")) state_ = State::normal, skip(2);
+          if (starts("'''")) close_multi_line('\'');
           break;
       }
     }
@@ -143,8 +143,18 @@ class UnsafeTomlScanner {
       else
         skip(1);  // an escape: skip the escaped character
     } else if (starts("\"\"\"")) {
-      state_ = State::normal, skip(2);
+      close_multi_line('"');
     }
+  }
+
+  // At three or more quotes ending a multi-line string: TOML lets one or two quotes stand just
+  // inside the closing delimiter, so a run of up to five ends the string at its last quote.
+  void close_multi_line(char quote) {
+    std::size_t run = 0;
+    while (i_ + run < text_.size() && text_[i_ + run] == quote && run < 5)
+      ++run;
+    state_ = State::normal;
+    skip(run - 1);
   }
 
   std::string_view text_;

@@ -34,6 +34,18 @@ TEST(Toml, QuoteInsideABareValueDoesNotOpenAString) {
             "f.toml:1:12: TOML syntax error: non-ASCII character outside a string or comment");
 }
 
+// Found by the scenario fuzzer: `""""` ends a multi-line string with one quote inside it, so the
+// text after it is outside any string (toml++ reaches TOML_UNREACHABLE on the U+00A7 there).
+TEST(Toml, QuotesJustInsideTheClosingDelimiterEndTheString) {
+  EXPECT_EQ(parse_error("s= \"\"\"  \xC2\xA7#\"\"\"\"  \xC2\xA7#\"\"\"\"\"\"\"1\n"),
+            "f.toml:1:17: TOML syntax error: non-ASCII character outside a string or comment");
+  EXPECT_EQ(parse_error("s= \'\'\'a\'\'\'\'\'  \xC2\xA7\n"),
+            "f.toml:1:15: TOML syntax error: non-ASCII character outside a string or comment");
+  const toml::table t = parse_toml("a = \"\"\"x\"\"\"\"\"\nb = \'\'\'y\'\'\'\'\n", "ok.toml");
+  EXPECT_EQ(t["a"].value<std::string>(), "x\"\"");
+  EXPECT_EQ(t["b"].value<std::string>(), "y\'");
+}
+
 TEST(Toml, NonAsciiInStringsCommentsAndQuotedKeysIsAccepted) {
   const toml::table t = parse_toml(
       "a.\"\xC3\xA9\" = 1  # caf\xC3\xA9\n"
