@@ -1,7 +1,7 @@
 #pragma once
 // MTurk batch results CSV: the reader (as downloaded, and after spreadsheet re-saves) and a
 // writer that produces the file the way MTurk does. Columns and answer fields:
-// docs/formats.md "MTurk answers"; quirks: ../shared/notes/study-formats.md §2.
+// docs/formats.md "MTurk answers".
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -61,7 +61,8 @@ void make_synthetic_batch(std::span<SlotResponse> responses, MturkBatchOptions& 
 /// The batch results text: MTurk's 27 fixed columns, Input.slot, Input.scenario, Input.videos,
 /// the Answer.* columns (docs/formats.md) sorted in byte order, Approve, Reject; every field
 /// quoted, CRLF between records and none after the last, data rows without the two empty
-/// Approve/Reject cells. Missing values are written as empty cells.
+/// Approve/Reject cells. Missing values are written as empty cells. parse_mturk_batch_results
+/// reads the text back to the same responses (docs/formats.md "MTurk answers").
 std::string format_mturk_batch_results(std::span<const SlotResponse> responses,
                                        const MturkBatchOptions& options = {});
 /// Writes format_mturk_batch_results(...) atomically to `path`.
