@@ -215,7 +215,8 @@ std::vector<Parsed> parse_file(std::string_view bytes, const std::string& file, 
   return out;
 }
 
-void insert_assignment(Db& db, std::int64_t file_id, const Parsed& p, int expected) {
+// The assignments row.
+void insert_assignment_row(Db& db, std::int64_t file_id, const Parsed& p, int expected) {
   const SlotResponse& r = p.response;
   Stmt a(db,
          "INSERT INTO assignments (assignment_id, file_id, row, line, source, participant, hit_id, "
@@ -251,7 +252,11 @@ void insert_assignment(Db& db, std::int64_t file_id, const Parsed& p, int expect
   text_or_null(20, r.source == "mturk" ? r.hit_id : r.study_id);
   text_or_null(21, r.source == "mturk" ? r.assignment_id : r.session_id);
   a.run();
+}
 
+// One positions row per rated position, one responses row per answered item of a shown video.
+void insert_ratings(Db& db, std::int64_t file_id, const Parsed& p) {
+  const SlotResponse& r = p.response;
   Stmt pos(db,
            "INSERT INTO positions (assignment_id, position, video, plays, plays_ended, "
            "time_on_screen_ms, response_time_ms, seeks, duration_ms) VALUES "
@@ -281,6 +286,11 @@ void insert_assignment(Db& db, std::int64_t file_id, const Parsed& p, int expect
       resp.bind(9, *rating.values[i]).run();
     }
   }
+}
+
+void insert_assignment(Db& db, std::int64_t file_id, const Parsed& p, int expected) {
+  insert_assignment_row(db, file_id, p, expected);
+  insert_ratings(db, file_id, p);
 }
 
 // The path recorded in import_files: relative to the database's folder when the file lies under

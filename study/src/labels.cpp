@@ -207,6 +207,79 @@ std::string ratings_csv_text(std::span<const RatingRecord> ratings) {
   return out.str();
 }
 
+namespace {
+
+// The question videos of the stored stimulus set, in manifest order.
+std::vector<VideoInfo> question_videos(Db& db, const std::filesystem::path& path) {
+  std::vector<VideoInfo> videos;
+  Stmt s(db,
+         "SELECT id, scenario, neighbor_dist, max_neighbors, planning_horizon, radius, pref_speed "
+         "FROM stimuli WHERE role = 'question' ORDER BY ord");
+  while (s.step()) {
+    VideoInfo v{s.text(0), s.text(1), {}};
+    for (int k = 0; k < 5; ++k)
+      v.parameters[static_cast<size_t>(k)] = s.real(2 + k);
+    videos.push_back(std::move(v));
+  }
+  if (videos.empty())
+    throw InputError(path.string(), 0, "stimuli",
+                     "the database holds no stimulus set (import with --set set/ first)");
+  return videos;
+}
+
+// One record per (assignment, position), in import order; flagged assignments are left out
+// unless asked for.
+std::vector<RatingRecord> rating_records(Db& db, bool include_excluded) {
+  std::vector<RatingRecord> ratings;
+  Stmt s(db, std::string(R"sql(
+SELECT a.participant, r.video, r.item, r.value, r.assignment_id, r.position
+FROM responses r JOIN assignments a USING (assignment_id)
+)sql") +
+                 (include_excluded ? ""
+                                   : "WHERE NOT EXISTS (SELECT 1 FROM exclusions e WHERE "
+                                     "e.assignment_id = r.assignment_id) ") +
+                 "ORDER BY a.file_id, a.row, r.position");
+  std::string last_key;
+  while (s.step()) {
+    const std::string key = s.text(4) + "\x1f" + std::to_string(s.int64(5));
+    if (key != last_key) {
+      ratings.push_back({s.text(0), s.text(1), {}});
+      last_key = key;
+    }
+    const std::string item = s.text(2);
+    for (size_t k = 0; k < 4; ++k)
+      if (item == kRatingItems[k]) ratings.back().values[k] = static_cast<int>(s.int64(3));
+  }
+  return ratings;
+}
+
+// Replaces the tables labels and reliability with `labels`.
+void store_labels(Db& db, const Labels& labels, bool include_excluded) {
+  detail::Transaction t(db);
+  db.exec("DELETE FROM labels; DELETE FROM reliability;");
+  Stmt ins(db,
+           "INSERT INTO labels (video, scenario, n_raters, mean_submissive, mean_withdrawn, "
+           "mean_dominant, mean_confident, d, d_ci_low, d_ci_high, include_excluded) VALUES "
+           "(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11)");
+  for (const auto& l : labels.videos) {
+    ins.bind(1, l.video).bind(2, l.scenario).bind(3, l.n_raters);
+    for (int k = 0; k < 4; ++k)
+      ins.bind(4 + k, l.means[static_cast<size_t>(k)]);
+    ins.bind(8, l.d).bind(9, l.ci_low).bind(10, l.ci_high).bind(11, include_excluded ? 1 : 0);
+    ins.run();
+  }
+  Stmt rel(db,
+           "INSERT INTO reliability (scope, videos, ratings, raters, cronbach_alpha, icc1, "
+           "icc1k, k0) VALUES (?1,?2,?3,?4,?5,?6,?7,?8)");
+  for (const auto& r : labels.reliability) {
+    rel.bind(1, r.scope).bind(2, r.videos).bind(3, r.ratings).bind(4, r.raters);
+    rel.bind(5, r.cronbach_alpha).bind(6, r.icc1).bind(7, r.icc1k).bind(8, r.k0).run();
+  }
+  t.commit();
+}
+
+}  // namespace
+
 Labels make_labels(const LabelOptions& o) {
   if (!std::filesystem::exists(o.db))
     throw InputError(o.db.string(), 0, "", "no such study database (run `pdm study import` first)");
@@ -218,70 +291,10 @@ Labels make_labels(const LabelOptions& o) {
     detail::recompute_exclusions(db);
     t.commit();
   }
-  std::vector<VideoInfo> videos;
-  {
-    Stmt s(
-        db,
-        "SELECT id, scenario, neighbor_dist, max_neighbors, planning_horizon, radius, pref_speed "
-        "FROM stimuli WHERE role = 'question' ORDER BY ord");
-    while (s.step()) {
-      VideoInfo v{s.text(0), s.text(1), {}};
-      for (int k = 0; k < 5; ++k)
-        v.parameters[static_cast<size_t>(k)] = s.real(2 + k);
-      videos.push_back(std::move(v));
-    }
-  }
-  if (videos.empty())
-    throw InputError(o.db.string(), 0, "stimuli",
-                     "the database holds no stimulus set (import with --set set/ first)");
-  std::vector<RatingRecord> ratings;
-  {
-    // One record per (assignment, position), in import order; flagged assignments are left
-    // out unless asked for.
-    Stmt s(db, std::string(R"sql(
-SELECT a.participant, r.video, r.item, r.value, r.assignment_id, r.position
-FROM responses r JOIN assignments a USING (assignment_id)
-)sql") +
-                   (o.include_excluded ? ""
-                                       : "WHERE NOT EXISTS (SELECT 1 FROM exclusions e WHERE "
-                                         "e.assignment_id = r.assignment_id) ") +
-                   "ORDER BY a.file_id, a.row, r.position");
-    std::string last_key;
-    while (s.step()) {
-      const std::string key = s.text(4) + "\x1f" + std::to_string(s.int64(5));
-      if (key != last_key) {
-        ratings.push_back({s.text(0), s.text(1), {}});
-        last_key = key;
-      }
-      const std::string item = s.text(2);
-      for (size_t k = 0; k < 4; ++k)
-        if (item == kRatingItems[k]) ratings.back().values[k] = static_cast<int>(s.int64(3));
-    }
-  }
+  const std::vector<VideoInfo> videos = question_videos(db, o.db);
+  const std::vector<RatingRecord> ratings = rating_records(db, o.include_excluded);
   Labels labels = compute_labels(videos, ratings);
-  {
-    detail::Transaction t(db);
-    db.exec("DELETE FROM labels; DELETE FROM reliability;");
-    Stmt ins(db,
-             "INSERT INTO labels (video, scenario, n_raters, mean_submissive, mean_withdrawn, "
-             "mean_dominant, mean_confident, d, d_ci_low, d_ci_high, include_excluded) VALUES "
-             "(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11)");
-    for (const auto& l : labels.videos) {
-      ins.bind(1, l.video).bind(2, l.scenario).bind(3, l.n_raters);
-      for (int k = 0; k < 4; ++k)
-        ins.bind(4 + k, l.means[static_cast<size_t>(k)]);
-      ins.bind(8, l.d).bind(9, l.ci_low).bind(10, l.ci_high).bind(11, o.include_excluded ? 1 : 0);
-      ins.run();
-    }
-    Stmt rel(db,
-             "INSERT INTO reliability (scope, videos, ratings, raters, cronbach_alpha, icc1, "
-             "icc1k, k0) VALUES (?1,?2,?3,?4,?5,?6,?7,?8)");
-    for (const auto& r : labels.reliability) {
-      rel.bind(1, r.scope).bind(2, r.videos).bind(3, r.ratings).bind(4, r.raters);
-      rel.bind(5, r.cronbach_alpha).bind(6, r.icc1).bind(7, r.icc1k).bind(8, r.k0).run();
-    }
-    t.commit();
-  }
+  store_labels(db, labels, o.include_excluded);
   if (o.labels_csv) write_file_atomic(*o.labels_csv, labels_csv_text(labels, o.include_excluded));
   if (o.ratings_csv) write_file_atomic(*o.ratings_csv, ratings_csv_text(ratings));
   return labels;

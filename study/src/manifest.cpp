@@ -70,6 +70,57 @@ class EntryReader {
   std::string where_;
 };
 
+// parameters: the five motion parameters, each in its range.
+void read_parameters(std::string_view source, const EntryReader& r, const std::string& where,
+                     ManifestEntry& e) {
+  const Json& params = r.get("parameters");
+  if (!params.is_object()) r.fail("parameters", "expected an object");
+  EntryReader pr(source, params, where + ".parameters");
+  for (size_t k = 0; k < kMotionParameterCount; ++k) {
+    const auto& info = kMotionParameters[k];
+    const double v = pr.number(info.key);
+    if (!(v >= info.min && v <= info.max))
+      pr.fail(info.key, "expected a value in [" + format_double(info.min) + ", " +
+                            format_double(info.max) + "] " + std::string(info.unit) + ", got " +
+                            format_double(v));
+    if (info.integer && v != std::floor(v)) pr.fail(info.key, "expected an integer");
+    e.parameters[k] = v;
+  }
+  if (params.size() != kMotionParameterCount)
+    r.fail("parameters", "expected exactly the five motion parameters (docs/formats.md)");
+}
+
+// x: the normalised parameters, which must match `parameters`.
+void read_normalized(const EntryReader& r, ManifestEntry& e) {
+  const Json& x = r.get("x");
+  if (!x.is_array() || x.size() != kMotionParameterCount)
+    r.fail("x", "expected an array of 5 numbers");
+  const MotionParameters expected = normalize_motion_parameters(e.parameters);
+  for (size_t k = 0; k < kMotionParameterCount; ++k) {
+    if (!x[k].is_number()) r.fail("x[" + std::to_string(k) + "]", "expected a number");
+    e.x[k] = x[k].get<double>();
+    if (std::abs(e.x[k] - expected[k]) > 1e-9)
+      r.fail("x[" + std::to_string(k) + "]", "does not match parameters." +
+                                                 std::string(kMotionParameters[k].key) +
+                                                 " (expected " + format_double(expected[k]) + ")");
+  }
+}
+
+// The id a role requires: <scenario's reference id>, or <code>-<NN> for a question video.
+void check_id(const EntryReader& r, const ManifestEntry& e) {
+  if (e.role == VideoRole::reference) {
+    const std::string want_id = reference_video_id(e.scenario);
+    if (e.id != want_id)
+      r.fail("id", "expected \"" + want_id + "\" for the reference of " + e.scenario);
+    return;
+  }
+  const std::string prefix = scenario_code(e.scenario) + "-";
+  const auto n = e.id.size() > prefix.size() && e.id.starts_with(prefix)
+                     ? parse_int(std::string_view(e.id).substr(prefix.size()))
+                     : std::nullopt;
+  if (!n || *n < 1) r.fail("id", "expected \"" + prefix + "<NN>\" for a question video");
+}
+
 ManifestEntry read_entry(std::string_view source, const Json& j, size_t index) {
   std::string where = "entries[" + std::to_string(index) + "]";
   if (!j.is_object()) throw InputError(std::string(source), 0, where, "expected an object");
@@ -91,48 +142,11 @@ ManifestEntry read_entry(std::string_view source, const Json& j, size_t index) {
   if (!is_hex_sha256(e.scenario_sha256))
     r.fail("scenario_sha256", "expected 64 lower-case hex digits");
   e.crowd_seed = r.unsigned_integer("crowd_seed");
-
-  const Json& params = r.get("parameters");
-  if (!params.is_object()) r.fail("parameters", "expected an object");
-  EntryReader pr(source, params, where + ".parameters");
-  for (size_t k = 0; k < kMotionParameterCount; ++k) {
-    const auto& info = kMotionParameters[k];
-    const double v = pr.number(info.key);
-    if (!(v >= info.min && v <= info.max))
-      pr.fail(info.key, "expected a value in [" + format_double(info.min) + ", " +
-                            format_double(info.max) + "] " + std::string(info.unit) + ", got " +
-                            format_double(v));
-    if (info.integer && v != std::floor(v)) pr.fail(info.key, "expected an integer");
-    e.parameters[k] = v;
-  }
-  if (params.size() != kMotionParameterCount)
-    r.fail("parameters", "expected exactly the five keys of DESIGN.md §2");
-
-  const Json& x = r.get("x");
-  if (!x.is_array() || x.size() != kMotionParameterCount)
-    r.fail("x", "expected an array of 5 numbers");
-  const MotionParameters expected = normalize_motion_parameters(e.parameters);
-  for (size_t k = 0; k < kMotionParameterCount; ++k) {
-    if (!x[k].is_number()) r.fail("x[" + std::to_string(k) + "]", "expected a number");
-    e.x[k] = x[k].get<double>();
-    if (std::abs(e.x[k] - expected[k]) > 1e-9)
-      r.fail("x[" + std::to_string(k) + "]", "does not match parameters." +
-                                                 std::string(kMotionParameters[k].key) +
-                                                 " (expected " + format_double(expected[k]) + ")");
-  }
+  read_parameters(source, r, where, e);
+  read_normalized(r, e);
   if (e.role == VideoRole::reference && e.parameters != default_motion_parameters())
     r.fail("parameters", "a reference entry must hold the default parameters");
-
-  const std::string want_id = e.role == VideoRole::reference ? reference_video_id(e.scenario) : "";
-  if (e.role == VideoRole::reference && e.id != want_id)
-    r.fail("id", "expected \"" + want_id + "\" for the reference of " + e.scenario);
-  if (e.role == VideoRole::question) {
-    const std::string prefix = scenario_code(e.scenario) + "-";
-    const auto n = e.id.size() > prefix.size() && e.id.starts_with(prefix)
-                       ? parse_int(std::string_view(e.id).substr(prefix.size()))
-                       : std::nullopt;
-    if (!n || *n < 1) r.fail("id", "expected \"" + prefix + "<NN>\" for a question video");
-  }
+  check_id(r, e);
   e.video = r.string("video");
   e.trajectory = r.string("trajectory");
   e.video_sha256 = r.optional_string("video_sha256");

@@ -71,21 +71,8 @@ void add_missing_security_headers(httplib::Response& res) {
     if (!res.has_header(name)) res.set_header(name, value);
 }
 
-}  // namespace
-
-void serve(const ServerOptions& o) {
-  // Signals go to one waiting thread, which stops the server; the pool threads inherit the mask.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-
-  // Request threads share two malloc arenas instead of one each: the requests are small, and
-  // per-thread arenas would hold memory for every one of the pool's threads.
-  mallopt(M_ARENA_MAX, 2);
-  StudyService service(o.service);
-  httplib::Server server;
+// Pool size, body limit, timeouts and keep-alive.
+void configure_limits(httplib::Server& server, const ServerOptions& o) {
   const int threads = std::max(1, o.threads);
   server.new_task_queue = [threads] {
     return new httplib::ThreadPool(static_cast<size_t>(threads));
@@ -95,7 +82,10 @@ void serve(const ServerOptions& o) {
   server.set_write_timeout(30);
   server.set_keep_alive_timeout(3);
   server.set_keep_alive_max_count(1000);
-  const bool trust_proxy = o.trust_proxy;
+}
+
+// Every method reaches the service, which answers 405 where a method does not belong.
+void route_to_service(httplib::Server& server, StudyService& service, bool trust_proxy) {
   auto handler = [&service, trust_proxy](const httplib::Request& req, httplib::Response& res) {
     const HttpResponse r = service.handle(to_request(req, trust_proxy));
     // A file answer keeps httplib's unset status, so that it answers 206 to a Range request.
@@ -107,16 +97,17 @@ void serve(const ServerOptions& o) {
     else
       res.set_content(r.body, r.content_type);
   };
-  // Every method reaches the service, which answers 405 where a method does not belong.
   server.Get(".*", handler);
   server.Post(".*", handler);
   server.Put(".*", handler);
   server.Patch(".*", handler);
   server.Delete(".*", handler);
   server.Options(".*", handler);
-  // A body announced larger than the limit is refused before httplib would read (and discard)
-  // it up to the read timeout.
-  const std::size_t max_body = o.service.max_body_bytes;
+}
+
+// A body announced larger than the limit is refused before httplib would read (and discard) it
+// up to the read timeout; errors and exceptions answer JSON with the security headers.
+void install_guards(httplib::Server& server, std::size_t max_body) {
   server.set_pre_routing_handler([max_body](const httplib::Request& req, httplib::Response& res) {
     if (!req.has_header("Content-Length")) return httplib::Server::HandlerResponse::Unhandled;
     const std::string length = req.get_header_value("Content-Length");
@@ -144,15 +135,40 @@ void serve(const ServerOptions& o) {
         res.set_content(R"({"error": "internal error"})", "application/json");
         add_missing_security_headers(res);
       });
+}
 
-  int port = o.port;
-  if (port == 0) {
-    port = server.bind_to_any_port(o.bind);
+// The bound port (o.port, or any free one when 0).
+int bind_port(httplib::Server& server, const ServerOptions& o) {
+  if (o.port == 0) {
+    const int port = server.bind_to_any_port(o.bind);
     if (port < 0) throw RuntimeError("cannot bind " + o.bind + " (any port)");
-  } else if (!server.bind_to_port(o.bind, port)) {
-    throw RuntimeError("cannot bind " + o.bind + ":" + std::to_string(port) +
-                       " (in use, or not an address of this machine)");
+    return port;
   }
+  if (!server.bind_to_port(o.bind, o.port))
+    throw RuntimeError("cannot bind " + o.bind + ":" + std::to_string(o.port) +
+                       " (in use, or not an address of this machine)");
+  return o.port;
+}
+
+}  // namespace
+
+void serve(const ServerOptions& o) {
+  // Signals go to one waiting thread, which stops the server; the pool threads inherit the mask.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  // Request threads share two malloc arenas instead of one each: the requests are small, and
+  // per-thread arenas would hold memory for every one of the pool's threads.
+  mallopt(M_ARENA_MAX, 2);
+  StudyService service(o.service);
+  httplib::Server server;
+  configure_limits(server, o);
+  route_to_service(server, service, o.trust_proxy);
+  install_guards(server, o.service.max_body_bytes);
+  const int port = bind_port(server, o);
   std::atomic<bool> done{false};
   std::thread waiter([&] {
     const timespec tick{0, 200'000'000L};
