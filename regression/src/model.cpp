@@ -293,8 +293,10 @@ std::string model_to_json(const Model& m) {
   return j.dump(2) + "\n";
 }
 
-Model model_from_json(std::string_view text, std::string_view source) {
-  const Reader r{std::string(source)};
+namespace {
+
+// The text as a JSON object of this format and version.
+Json parse_model_json(const Reader& r, std::string_view text) {
   Json j;
   try {
     j = Json::parse(text.begin(), text.end());
@@ -314,9 +316,11 @@ Model model_from_json(std::string_view text, std::string_view source) {
     r.fail("format_version", "model format version " + std::to_string(file_version) +
                                  " is not supported (this pdm reads version " +
                                  std::to_string(kModelFormatVersion) + ")");
-  Model m;
-  m.source = std::string(source);
-  m.name = r.text(r.member(j, "", "name"), "name");
+  return j;
+}
+
+// form, coefficients, intercept, lambda and the normalisation, checked against each other.
+void read_fit(const Reader& r, const Json& j, Model& m) {
   read_form(r, r.text(r.member(j, "", "form"), "form"), m);
   m.coefficients.d = r.parameters(r.member(j, "", "coefficients"), "coefficients");
   m.coefficients.intercept = r.number(r.member(j, "", "intercept"), "intercept");
@@ -332,6 +336,10 @@ Model model_from_json(std::string_view text, std::string_view source) {
   for (size_t k = 0; k < kMotionParameterCount; ++k)
     if (!(m.half_ranges[k] > 0))
       r.fail("normalisation.half_ranges." + std::string(kMotionParameters[k].key), "must be > 0");
+}
+
+// data (sha256, n), fit_statistics and loocv.
+void read_fit_quality(const Reader& r, const Json& j, Model& m) {
   const Json& data = r.member(j, "", "data");
   const Json& sha = r.member(data, "data", "sha256");
   if (!sha.is_null()) m.data_sha256 = r.text(sha, "data.sha256");
@@ -340,20 +348,23 @@ Model model_from_json(std::string_view text, std::string_view source) {
   m.n = n.get<int>();
   const Json& stats = r.member(j, "", "fit_statistics");
   if (!stats.is_null()) {
+    const auto number = [&](const char* key) {
+      return r.number(r.member(stats, "fit_statistics", key), "fit_statistics." + std::string(key));
+    };
     FitStatistics s;
-    s.rss = r.number(r.member(stats, "fit_statistics", "rss"), "fit_statistics.rss");
-    s.sigma = r.number(r.member(stats, "fit_statistics", "sigma"), "fit_statistics.sigma");
-    s.r2_uncentred =
-        r.number(r.member(stats, "fit_statistics", "r2_uncentred"), "fit_statistics.r2_uncentred");
-    s.r2_centred =
-        r.number(r.member(stats, "fit_statistics", "r2_centred"), "fit_statistics.r2_centred");
-    s.df_residual =
-        r.number(r.member(stats, "fit_statistics", "df_residual"), "fit_statistics.df_residual");
+    s.rss = number("rss");
+    s.sigma = number("sigma");
+    s.r2_uncentred = number("r2_uncentred");
+    s.r2_centred = number("r2_centred");
+    s.df_residual = number("df_residual");
     m.statistics = s;
   }
   const Json& loocv = r.member(j, "", "loocv");
   m.loocv_mae = r.optional(r.member(loocv, "loocv", "mae"), "loocv.mae");
   m.loocv_rmse = r.optional(r.member(loocv, "loocv", "rmse"), "loocv.rmse");
+}
+
+void read_per_scenario(const Reader& r, const Json& j, Model& m) {
   const Json& per = r.member(j, "", "per_scenario");
   if (!per.is_object()) r.fail("per_scenario", "expected an object");
   for (const auto& [scenario, value] : per.items()) {
@@ -363,6 +374,19 @@ Model model_from_json(std::string_view text, std::string_view source) {
     c.intercept = r.number(r.member(value, path, "intercept"), path + ".intercept");
     m.per_scenario[scenario] = c;
   }
+}
+
+}  // namespace
+
+Model model_from_json(std::string_view text, std::string_view source) {
+  const Reader r{std::string(source)};
+  const Json j = parse_model_json(r, text);
+  Model m;
+  m.source = std::string(source);
+  m.name = r.text(r.member(j, "", "name"), "name");
+  read_fit(r, j, m);
+  read_fit_quality(r, j, m);
+  read_per_scenario(r, j, m);
   read_rater_model_parameters(r, j, m);
   m.tool_version = r.text(r.member(j, "", "tool_version"), "tool_version");
   return m;

@@ -123,14 +123,13 @@ WidthCurve fit_curve(const std::vector<const PowerCell*>& cells, size_t k, std::
   return c;
 }
 
-}  // namespace
+struct Job {
+  int participants, per_scenario;
+  std::uint64_t seed;
+};
 
-PowerResult study_power(const PowerOptions& o, const std::function<void()>& on_study) {
-  validate(o);
-  struct Job {
-    int participants, per_scenario;
-    std::uint64_t seed;
-  };
+// One job per (videos per scenario, participants, study), each with its own seed stream.
+std::vector<Job> plan_jobs(const PowerOptions& o) {
   std::vector<Job> jobs;
   for (int v : o.videos_per_scenario)
     for (int n : o.participants)
@@ -139,7 +138,12 @@ PowerResult study_power(const PowerOptions& o, const std::function<void()>& on_s
                         stream_seed(stream_seed(o.seed, kStreamPower + static_cast<uint64_t>(v),
                                                 static_cast<uint64_t>(n)),
                                     0, static_cast<uint64_t>(s))});
-  // Every study writes only its own slot; the reduction below runs in slot order.
+  return jobs;
+}
+
+// Every study writes only its own slot, so the outcomes do not depend on the thread count.
+std::vector<StudyOutcome> run_jobs(const PowerOptions& o, const std::vector<Job>& jobs,
+                                   const std::function<void()>& on_study) {
   std::vector<StudyOutcome> outcomes(jobs.size());
   std::atomic<size_t> next{0};
   std::exception_ptr failure;
@@ -161,27 +165,42 @@ PowerResult study_power(const PowerOptions& o, const std::function<void()>& on_s
   for (auto& t : pool)
     t.join();
   if (failure) std::rethrow_exception(failure);
+  return outcomes;
+}
 
+// The mean and sd over the `studies` outcomes from `first` on, in slot order.
+PowerCell summarise_cell(const std::vector<StudyOutcome>& outcomes, size_t first, int studies,
+                         size_t keys) {
+  PowerCell cell;
+  cell.studies = studies;
+  for (size_t k = 0; k < keys; ++k) {
+    std::vector<double> w;
+    for (int s = 0; s < studies; ++s)
+      w.push_back(outcomes[first + static_cast<size_t>(s)].widths[k]);
+    double mean, sd;
+    mean_sd(w, mean, sd);
+    cell.mean_width.push_back(mean);
+    cell.sd_width.push_back(sd);
+  }
+  std::vector<double> mae;
+  for (int s = 0; s < studies; ++s)
+    mae.push_back(outcomes[first + static_cast<size_t>(s)].loocv_mae);
+  mean_sd(mae, cell.mean_loocv_mae, cell.sd_loocv_mae);
+  return cell;
+}
+
+}  // namespace
+
+PowerResult study_power(const PowerOptions& o, const std::function<void()>& on_study) {
+  validate(o);
+  const std::vector<Job> jobs = plan_jobs(o);
+  const std::vector<StudyOutcome> outcomes = run_jobs(o, jobs, on_study);
   PowerResult r;
   r.keys = detail::coefficient_keys(o.intercept);
   for (size_t first = 0; first < jobs.size(); first += static_cast<size_t>(o.studies)) {
-    PowerCell cell;
+    PowerCell cell = summarise_cell(outcomes, first, o.studies, r.keys.size());
     cell.participants = jobs[first].participants;
     cell.videos_per_scenario = jobs[first].per_scenario;
-    cell.studies = o.studies;
-    for (size_t k = 0; k < r.keys.size(); ++k) {
-      std::vector<double> w;
-      for (int s = 0; s < o.studies; ++s)
-        w.push_back(outcomes[first + static_cast<size_t>(s)].widths[k]);
-      double mean, sd;
-      mean_sd(w, mean, sd);
-      cell.mean_width.push_back(mean);
-      cell.sd_width.push_back(sd);
-    }
-    std::vector<double> mae;
-    for (int s = 0; s < o.studies; ++s)
-      mae.push_back(outcomes[first + static_cast<size_t>(s)].loocv_mae);
-    mean_sd(mae, cell.mean_loocv_mae, cell.sd_loocv_mae);
     r.cells.push_back(std::move(cell));
   }
   for (int v : o.videos_per_scenario) {
