@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <initializer_list>
 #include <map>
 #include <sstream>
 
@@ -157,6 +158,66 @@ std::string script_preamble(const std::string& what) {
          what + "`, docs/cluster.md).\n";
 }
 
+// The job's paths under `dir`/slurm/ for `kind` (stimuli or identify).
+SlurmJobs job_paths(const fs::path& dir, const std::string& kind, int tasks) {
+  SlurmJobs jobs;
+  jobs.tasks = tasks;
+  const fs::path slurm = dir / "slurm";
+  jobs.array_script = slurm / (kind + "-array.sh");
+  jobs.merge_script = slurm / (kind + "-merge.sh");
+  jobs.log_dir = slurm / "logs";
+  return jobs;
+}
+
+// An array script's lines from the resubmit hint to the check of the task number: the array
+// 1..tasks, the #SBATCH header, `<count_var>=<tasks>` and k = the array task (1..tasks).
+std::string array_task_header(const SlurmJobs& jobs, const SlurmOptions& o, const std::string& kind,
+                              const std::string& count_var) {
+  const std::string n = std::to_string(jobs.tasks);
+  std::ostringstream a;
+  a << "#   sbatch --array=K " << jobs.array_script.string() << "\n"
+    << "#   sbatch --dependency=afterok:<that job id> " << jobs.merge_script.string() << "\n"
+    << "#SBATCH --array=1-" << n << "\n"
+    << sbatch_header(o, "pdm-" + kind, o.cpus, jobs.log_dir.string() + "/" + kind + "-%A_%a.out")
+    << "set -euo pipefail\n"
+    << count_var << "=" << n << "\n"
+    << "k=${SLURM_ARRAY_TASK_ID:?submit this script with sbatch: it is a job array}\n"
+    << "if [ \"$k\" -lt 1 ] || [ \"$k\" -gt \"$" << count_var << "\" ]; then\n"
+    << "  echo \"array task $k is outside 1..$" << count_var << "\" >&2\n"
+    << "  exit 2\n"
+    << "fi\n";
+  return a.str();
+}
+
+// A merge script's #SBATCH header (one CPU, killed when the array fails) and shell options.
+std::string merge_header(const SlurmJobs& jobs, const SlurmOptions& o, const std::string& kind) {
+  return sbatch_header(o, "pdm-" + kind + "-merge", 1,
+                       jobs.log_dir.string() + "/" + kind + "-merge-%j.out") +
+         "#SBATCH --kill-on-invalid-dep=yes\n"
+         "set -euo pipefail\n";
+}
+
+// Arguments the cluster script sets itself may not come through --args.
+void refuse_task_args(const SlurmOptions& o, std::initializer_list<std::string_view> flags,
+                      std::initializer_list<std::string_view> prefixes, const std::string& why) {
+  for (const auto& a : o.task_args) {
+    const bool flag = std::find(flags.begin(), flags.end(), a) != flags.end();
+    const bool prefixed = std::any_of(prefixes.begin(), prefixes.end(),
+                                      [&a](std::string_view p) { return a.rfind(p, 0) == 0; });
+    if (flag || prefixed)
+      throw InputError("", 0, "--args", "'" + a + "' is set by the cluster script (" + why + ")");
+  }
+}
+
+// Writes the log folder and both scripts, then submits them when `sbatch` is set.
+void write_jobs(SlurmJobs& jobs, const std::string& array_text, const std::string& merge_text,
+                const std::optional<fs::path>& sbatch) {
+  fs::create_directories(jobs.log_dir);
+  write_script(jobs.array_script, array_text);
+  write_script(jobs.merge_script, merge_text);
+  if (sbatch) submit_both(jobs, *sbatch);
+}
+
 }  // namespace
 
 std::string shell_quote(const std::string& text) {
@@ -224,73 +285,64 @@ void check_slurm_mem(const std::string& mem) {
                          mem + "'");
 }
 
-SlurmJobs slurm_stimuli(const fs::path& set_dir_in, const SlurmOptions& o,
-                        const std::optional<fs::path>& scenario_dir) {
-  check_options(o);
-  for (const auto& a : o.task_args)
-    if (a == "--jobs" || a == "-j" || a.rfind("--jobs=", 0) == 0 || a == "--shard" ||
-        a.rfind("--shard=", 0) == 0)
-      throw InputError("", 0, "--args",
-                       "'" + a +
-                           "' is set by the cluster script (--cpus gives --jobs, the array "
-                           "task gives --shard)");
-  const fs::path pdm = checked_pdm(o.pdm);
-  const fs::path set = absolute_clean(set_dir_in);
+namespace {
+
+// The stimulus set folder (with a manifest) as an sbatch-safe absolute path.
+std::string checked_set_dir(const fs::path& set) {
   const std::string set_s = sbatch_safe_path(set, "set");
   if (!fs::is_regular_file(set / "manifest.json"))
     throw InputError(set_s + "/manifest.json", 0, "",
                      "no stimulus manifest (run `pdm stimuli design -o " + set_s + "` first)");
-  std::optional<std::string> scen;
-  if (scenario_dir) {
-    const fs::path d = absolute_clean(*scenario_dir);
-    if (!fs::is_directory(d))
-      throw InputError("", 0, "--scenario-dir", "not a folder: " + d.string());
-    scen = sbatch_safe_path(d, "--scenario-dir");
-  }
-  const std::optional<fs::path> sbatch = o.submit ? std::optional(sbatch_or_throw()) : std::nullopt;
+  return set_s;
+}
 
-  SlurmJobs jobs;
-  jobs.tasks = o.tasks;
-  const fs::path slurm = set / "slurm";
-  jobs.array_script = slurm / "stimuli-array.sh";
-  jobs.merge_script = slurm / "stimuli-merge.sh";
-  jobs.log_dir = slurm / "logs";
-  const std::string n = std::to_string(o.tasks);
-  const std::string scen_arg = scen ? " --scenario-dir " + shell_quote(*scen) : "";
-
+std::string stimuli_array_script(const SlurmJobs& jobs, const SlurmOptions& o, const fs::path& pdm,
+                                 const std::string& set_s, const std::string& scen_arg) {
+  const std::string n = std::to_string(jobs.tasks);
   std::ostringstream a;
   a << script_preamble("stimuli") << "# Array task K (1.." << n << ") builds shard K/" << n
     << " of " << set_s << ".\n"
     << "# Shards are independent and idempotent; resubmit failed ones alone, then the merge:\n"
-    << "#   sbatch --array=K " << jobs.array_script.string() << "\n"
-    << "#   sbatch --dependency=afterok:<that job id> " << jobs.merge_script.string() << "\n"
-    << "#SBATCH --array=1-" << n << "\n"
-    << sbatch_header(o, "pdm-stimuli", o.cpus, jobs.log_dir.string() + "/stimuli-%A_%a.out")
-    << "set -euo pipefail\n"
-    << "shards=" << n << "\n"
-    << "k=${SLURM_ARRAY_TASK_ID:?submit this script with sbatch: it is a job array}\n"
-    << "if [ \"$k\" -lt 1 ] || [ \"$k\" -gt \"$shards\" ]; then\n"
-    << "  echo \"array task $k is outside 1..$shards\" >&2\n"
-    << "  exit 2\n"
-    << "fi\n"
+    << array_task_header(jobs, o, "stimuli", "shards")
     << "echo \"pdm stimuli build shard $k/$shards on $(hostname) (job ${SLURM_JOB_ID:-?})\"\n"
     << "exec " << shell_quote(pdm.string()) << " stimuli build " << shell_quote(set_s)
     << " --shard \"$k/$shards\" --jobs " << o.cpus << scen_arg << quoted_args(o.task_args) << "\n";
+  return a.str();
+}
 
+std::string stimuli_merge_script(const SlurmJobs& jobs, const SlurmOptions& o, const fs::path& pdm,
+                                 const std::string& set_s, const std::string& scen_arg) {
   std::ostringstream m;
   m << script_preamble("stimuli")
     << "# After every array task succeeded: verify each entry's video hash against the shard\n"
     << "# records and write the final manifest, then the analyses.\n"
-    << sbatch_header(o, "pdm-stimuli-merge", 1, jobs.log_dir.string() + "/stimuli-merge-%j.out")
-    << "#SBATCH --kill-on-invalid-dep=yes\n"
-    << "set -euo pipefail\n"
-    << shell_quote(pdm.string()) << " stimuli merge " << shell_quote(set_s) << "\n"
+    << merge_header(jobs, o, "stimuli") << shell_quote(pdm.string()) << " stimuli merge "
+    << shell_quote(set_s) << "\n"
     << shell_quote(pdm.string()) << " stimuli analyse " << shell_quote(set_s) << scen_arg << "\n";
+  return m.str();
+}
 
-  fs::create_directories(jobs.log_dir);
-  write_script(jobs.array_script, a.str());
-  write_script(jobs.merge_script, m.str());
-  if (sbatch) submit_both(jobs, *sbatch);
+}  // namespace
+
+SlurmJobs slurm_stimuli(const fs::path& set_dir_in, const SlurmOptions& o,
+                        const std::optional<fs::path>& scenario_dir) {
+  check_options(o);
+  refuse_task_args(o, {"--jobs", "-j", "--shard"}, {"--jobs=", "--shard="},
+                   "--cpus gives --jobs, the array task gives --shard");
+  const fs::path pdm = checked_pdm(o.pdm);
+  const fs::path set = absolute_clean(set_dir_in);
+  const std::string set_s = checked_set_dir(set);
+  std::string scen_arg;
+  if (scenario_dir) {
+    const fs::path d = absolute_clean(*scenario_dir);
+    if (!fs::is_directory(d))
+      throw InputError("", 0, "--scenario-dir", "not a folder: " + d.string());
+    scen_arg = " --scenario-dir " + shell_quote(sbatch_safe_path(d, "--scenario-dir"));
+  }
+  const std::optional<fs::path> sbatch = o.submit ? std::optional(sbatch_or_throw()) : std::nullopt;
+  SlurmJobs jobs = job_paths(set, "stimuli", o.tasks);
+  write_jobs(jobs, stimuli_array_script(jobs, o, pdm, set_s, scen_arg),
+             stimuli_merge_script(jobs, o, pdm, set_s, scen_arg), sbatch);
   return jobs;
 }
 
@@ -317,53 +369,18 @@ std::vector<std::string> identify_output_names(const std::vector<fs::path>& file
   return names;
 }
 
-SlurmJobs slurm_identify(const std::vector<fs::path>& files, const fs::path& out_in,
-                         const SlurmOptions& o) {
-  check_options(o);
-  for (const auto& a : o.task_args)
-    if (a == "-o" || a == "--out" || a.rfind("--out=", 0) == 0 || a == "--threads" ||
-        a.rfind("--threads=", 0) == 0)
-      throw InputError(
-          "", 0, "--args",
-          "'" + a + "' is set by the cluster script (-o OUT/<name>, --threads from --cpus)");
-  if (files.empty()) throw InputError("", 0, "FILES", "no trajectory files given");
-  const fs::path pdm = checked_pdm(o.pdm);
-  const fs::path out = absolute_clean(out_in);
-  const std::string out_s = sbatch_safe_path(out, "--out");
-  std::vector<std::string> inputs;
-  for (const auto& f : files) {
-    const fs::path abs = absolute_clean(f);
-    if (!fs::is_regular_file(abs)) throw InputError(f.string(), 0, "", "no such trajectory file");
-    inputs.push_back(sbatch_safe_path(abs, "FILES"));
-  }
-  const auto names = identify_output_names(files);
-  const std::optional<fs::path> sbatch = o.submit ? std::optional(sbatch_or_throw()) : std::nullopt;
+namespace {
 
-  SlurmJobs jobs;
-  jobs.tasks = std::min<int>(o.tasks, static_cast<int>(files.size()));
-  const fs::path slurm = out / "slurm";
-  jobs.array_script = slurm / "identify-array.sh";
-  jobs.merge_script = slurm / "identify-merge.sh";
-  jobs.log_dir = slurm / "logs";
+std::string identify_array_script(const SlurmJobs& jobs, const SlurmOptions& o, const fs::path& pdm,
+                                  const std::string& out_s, const std::vector<std::string>& inputs,
+                                  const std::vector<std::string>& names) {
   const std::string n = std::to_string(jobs.tasks);
-
   std::ostringstream a;
   a << script_preamble("identify") << "# Array task K (1.." << n
     << ") identifies the files with index % " << n << " == K-1, each into " << out_s
     << "/<name>/.\n"
     << "# Resubmit failed tasks alone, then the merge:\n"
-    << "#   sbatch --array=K " << jobs.array_script.string() << "\n"
-    << "#   sbatch --dependency=afterok:<that job id> " << jobs.merge_script.string() << "\n"
-    << "#SBATCH --array=1-" << n << "\n"
-    << sbatch_header(o, "pdm-identify", o.cpus, jobs.log_dir.string() + "/identify-%A_%a.out")
-    << "set -euo pipefail\n"
-    << "tasks=" << n << "\n"
-    << "k=${SLURM_ARRAY_TASK_ID:?submit this script with sbatch: it is a job array}\n"
-    << "if [ \"$k\" -lt 1 ] || [ \"$k\" -gt \"$tasks\" ]; then\n"
-    << "  echo \"array task $k is outside 1..$tasks\" >&2\n"
-    << "  exit 2\n"
-    << "fi\n"
-    << "inputs=(\n";
+    << array_task_header(jobs, o, "identify", "tasks") << "inputs=(\n";
   for (const auto& in : inputs)
     a << "  " << shell_quote(in) << "\n";
   a << ")\nnames=(\n";
@@ -376,25 +393,48 @@ SlurmJobs slurm_identify(const std::vector<fs::path>& files, const fs::path& out
     << "/\"${names[i]}\" --threads " << std::min(o.cpus, 256) << " --quiet"
     << quoted_args(o.task_args) << "\n"
     << "done\n";
+  return a.str();
+}
 
+std::string identify_merge_script(const SlurmJobs& jobs, const SlurmOptions& o, const fs::path& pdm,
+                                  const std::string& out_s) {
   std::ostringstream m;
   m << script_preamble("identify")
     << "# After every array task succeeded: check every output, write " << out_s << "/index.csv.\n"
-    << sbatch_header(o, "pdm-identify-merge", 1, jobs.log_dir.string() + "/identify-merge-%j.out")
-    << "#SBATCH --kill-on-invalid-dep=yes\n"
-    << "set -euo pipefail\n"
-    << shell_quote(pdm.string()) << " cluster merge-identify " << shell_quote(out_s) << "\n";
+    << merge_header(jobs, o, "identify") << shell_quote(pdm.string()) << " cluster merge-identify "
+    << shell_quote(out_s) << "\n";
+  return m.str();
+}
 
+}  // namespace
+
+SlurmJobs slurm_identify(const std::vector<fs::path>& files, const fs::path& out_in,
+                         const SlurmOptions& o) {
+  check_options(o);
+  refuse_task_args(o, {"-o", "--out", "--threads"}, {"--out=", "--threads="},
+                   "-o OUT/<name>, --threads from --cpus");
+  if (files.empty()) throw InputError("", 0, "FILES", "no trajectory files given");
+  const fs::path pdm = checked_pdm(o.pdm);
+  const fs::path out = absolute_clean(out_in);
+  const std::string out_s = sbatch_safe_path(out, "--out");
+  std::vector<std::string> inputs;
+  for (const auto& f : files) {
+    const fs::path abs = absolute_clean(f);
+    if (!fs::is_regular_file(abs)) throw InputError(f.string(), 0, "", "no such trajectory file");
+    inputs.push_back(sbatch_safe_path(abs, "FILES"));
+  }
+  const auto names = identify_output_names(files);
+  const std::optional<fs::path> sbatch = o.submit ? std::optional(sbatch_or_throw()) : std::nullopt;
+  SlurmJobs jobs =
+      job_paths(out, "identify", std::min<int>(o.tasks, static_cast<int>(files.size())));
   std::ostringstream list;
   list << "# name\tinput (written by pdm cluster slurm identify)\n";
   for (std::size_t i = 0; i < inputs.size(); ++i)
     list << names[i] << "\t" << inputs[i] << "\n";
-
   fs::create_directories(jobs.log_dir);
-  write_file_atomic(slurm / "identify-inputs.tsv", list.str());
-  write_script(jobs.array_script, a.str());
-  write_script(jobs.merge_script, m.str());
-  if (sbatch) submit_both(jobs, *sbatch);
+  write_file_atomic(out / "slurm" / "identify-inputs.tsv", list.str());
+  write_jobs(jobs, identify_array_script(jobs, o, pdm, out_s, inputs, names),
+             identify_merge_script(jobs, o, pdm, out_s), sbatch);
   return jobs;
 }
 
