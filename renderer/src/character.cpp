@@ -256,65 +256,79 @@ struct Character::Impl {
     return out;
   }
 
+  // Per vertex of `mesh`: (weight, slot) of every bone that moves it; adds the bones' slots.
+  std::vector<std::vector<std::pair<float, int>>> bone_weights(const aiMesh* mesh) {
+    std::vector<std::vector<std::pair<float, int>>> weights(mesh->mNumVertices);
+    for (unsigned b = 0; b < mesh->mNumBones; ++b) {
+      const aiBone* bone = mesh->mBones[b];
+      const int bone_node = find_node(bone->mName.C_Str());
+      if (bone_node < 0) continue;
+      slots.push_back({bone_node, to_eigen(bone->mOffsetMatrix)});
+      for (unsigned w = 0; w < bone->mNumWeights; ++w)
+        if (bone->mWeights[w].mVertexId < mesh->mNumVertices && bone->mWeights[w].mWeight > 0)
+          weights[bone->mWeights[w].mVertexId].emplace_back(bone->mWeights[w].mWeight,
+                                                            static_cast<int>(slots.size()) - 1);
+    }
+    return weights;
+  }
+
+  // The 4 largest weights (ties broken by slot for determinism), renormalised; a vertex
+  // without weights follows `rigid_slot`.
+  static Influence influence_of(std::vector<std::pair<float, int>>& list, int rigid_slot) {
+    std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a > b; });
+    if (list.size() > kMaxWeights) list.resize(kMaxWeights);
+    float sum = 0;
+    for (const auto& [w, s] : list)
+      sum += w;
+    Influence inf;
+    if (list.empty() || sum <= 0) {
+      inf.slot[0] = rigid_slot;
+      inf.weight[0] = 1;
+      return inf;
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      inf.slot[i] = list[i].second;
+      inf.weight[i] = list[i].first / sum;
+    }
+    return inf;
+  }
+
+  void load_mesh(const aiScene* scene, const aiMesh* mesh, int self) {
+    const auto base = static_cast<unsigned>(positions.size());
+    auto weights = bone_weights(mesh);
+    // Rigid meshes (and unweighted vertices) follow their own node.
+    slots.push_back({self, Mat4::Identity()});
+    const int rigid_slot = static_cast<int>(slots.size()) - 1;
+
+    aiColor4D colour(0.7F, 0.7F, 0.7F, 1.0F);
+    const aiMaterial* material = scene->mMaterials[mesh->mMaterialIndex];
+    if (material->Get(AI_MATKEY_BASE_COLOR, colour) != AI_SUCCESS)
+      material->Get(AI_MATKEY_COLOR_DIFFUSE, colour);
+    aiString material_name;
+    material->Get(AI_MATKEY_NAME, material_name);
+    const Region region = region_from_material(material_name.C_Str());
+
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      positions.emplace_back(mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z);
+      normals.emplace_back(mesh->mNormals[v].x, mesh->mNormals[v].y, mesh->mNormals[v].z);
+      influences.push_back(influence_of(weights[v], rigid_slot));
+      colours.push_back({colour.r, colour.g, colour.b});
+      regions.push_back(region);
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      for (unsigned i = 0; i < 3; ++i)
+        indices.push_back(base + face.mIndices[i]);
+    }
+  }
+
   void load_meshes(const aiScene* scene, const aiNode* node) {
     const int self = node_index.at(node);
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
       const aiMesh* mesh = scene->mMeshes[node->mMeshes[k]];
       if ((mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0 || !mesh->HasNormals()) continue;
-      const auto base = static_cast<unsigned>(positions.size());
-      std::vector<std::vector<std::pair<float, int>>> weights(mesh->mNumVertices);
-      for (unsigned b = 0; b < mesh->mNumBones; ++b) {
-        const aiBone* bone = mesh->mBones[b];
-        const int bone_node = find_node(bone->mName.C_Str());
-        if (bone_node < 0) continue;
-        slots.push_back({bone_node, to_eigen(bone->mOffsetMatrix)});
-        for (unsigned w = 0; w < bone->mNumWeights; ++w)
-          if (bone->mWeights[w].mVertexId < mesh->mNumVertices && bone->mWeights[w].mWeight > 0)
-            weights[bone->mWeights[w].mVertexId].emplace_back(bone->mWeights[w].mWeight,
-                                                              static_cast<int>(slots.size()) - 1);
-      }
-      // Rigid meshes (and unweighted vertices) follow their own node.
-      slots.push_back({self, Mat4::Identity()});
-      const int rigid_slot = static_cast<int>(slots.size()) - 1;
-
-      aiColor4D colour(0.7F, 0.7F, 0.7F, 1.0F);
-      const aiMaterial* material = scene->mMaterials[mesh->mMaterialIndex];
-      if (material->Get(AI_MATKEY_BASE_COLOR, colour) != AI_SUCCESS)
-        material->Get(AI_MATKEY_COLOR_DIFFUSE, colour);
-      aiString material_name;
-      material->Get(AI_MATKEY_NAME, material_name);
-      const Region region = region_from_material(material_name.C_Str());
-
-      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-        positions.emplace_back(mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z);
-        normals.emplace_back(mesh->mNormals[v].x, mesh->mNormals[v].y, mesh->mNormals[v].z);
-        auto& list = weights[v];
-        // keep the 4 largest (ties broken by slot for determinism) and renormalise
-        std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a > b; });
-        if (list.size() > kMaxWeights) list.resize(kMaxWeights);
-        float sum = 0;
-        for (const auto& [w, s] : list)
-          sum += w;
-        Influence inf;
-        if (list.empty() || sum <= 0) {
-          inf.slot[0] = rigid_slot;
-          inf.weight[0] = 1;
-        } else {
-          for (std::size_t i = 0; i < list.size(); ++i) {
-            inf.slot[i] = list[i].second;
-            inf.weight[i] = list[i].first / sum;
-          }
-        }
-        influences.push_back(inf);
-        colours.push_back({colour.r, colour.g, colour.b});
-        regions.push_back(region);
-      }
-      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-        const aiFace& face = mesh->mFaces[f];
-        if (face.mNumIndices != 3) continue;
-        for (unsigned i = 0; i < 3; ++i)
-          indices.push_back(base + face.mIndices[i]);
-      }
+      load_mesh(scene, mesh, self);
     }
     for (unsigned i = 0; i < node->mNumChildren; ++i)
       load_meshes(scene, node->mChildren[i]);

@@ -487,11 +487,8 @@ class GltfBuilder {
 
 constexpr int kFloat = 5126, kUShort = 5123;
 
-std::vector<std::uint8_t> build_glb() {
-  const auto bones = make_bones();
-  GltfBuilder g;
-  auto& j = g.json;
-  // nodes 0..kBoneCount-1 are bones, then the mesh node
+// Nodes 0..kBoneCount-1 are the bones, then the mesh node; one scene holding both roots.
+void add_nodes(nlohmann::json& j, const std::vector<Bone>& bones) {
   for (int b = 0; b < kBoneCount; ++b) {
     const V3 local =
         bones[b].parent < 0 ? bones[b].joint : bones[b].joint - bones[bones[b].parent].joint;
@@ -505,7 +502,9 @@ std::vector<std::uint8_t> build_glb() {
   j["nodes"].push_back({{"name", "body"}, {"mesh", 0}, {"skin", 0}});
   j["scenes"] = {{{"name", "pdm_walker"}, {"nodes", {kHips, kBoneCount}}}};
   j["scene"] = 0;
+}
 
+void add_materials(nlohmann::json& j) {
   const struct {
     const char* name;
     std::array<double, 4> colour;
@@ -518,7 +517,10 @@ std::vector<std::uint8_t> build_glb() {
         {{"name", m.name},
          {"pbrMetallicRoughness",
           {{"baseColorFactor", m.colour}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.8}}}});
+}
 
+// One primitive per body part, its material the part's index.
+void add_mesh(GltfBuilder& g) {
   nlohmann::json primitives = nlohmann::json::array();
   int material = 0;
   for (const Part& p : make_parts()) {
@@ -530,8 +532,11 @@ std::vector<std::uint8_t> build_glb() {
                           {"indices", g.accessor(p.indices, kUShort, "SCALAR", 1, false, 34963)},
                           {"material", material++}});
   }
-  j["meshes"] = {{{"name", "pdm_walker"}, {"primitives", primitives}}};
+  g.json["meshes"] = {{{"name", "pdm_walker"}, {"primitives", primitives}}};
+}
 
+// The skin: every bone a joint, its inverse bind matrix a translation by -joint.
+void add_skin(GltfBuilder& g, const std::vector<Bone>& bones) {
   std::vector<float> inverse_bind;
   for (const Bone& b : bones) {
     const float m[16] = {1,
@@ -555,11 +560,15 @@ std::vector<std::uint8_t> build_glb() {
   std::vector<int> joints;
   for (int b = 0; b < kBoneCount; ++b)
     joints.push_back(b);
-  j["skins"] = {{{"name", "skeleton"},
-                 {"joints", joints},
-                 {"skeleton", kHips},
-                 {"inverseBindMatrices", g.accessor(inverse_bind, kFloat, "MAT4", 16, false)}}};
+  g.json["skins"] = {
+      {{"name", "skeleton"},
+       {"joints", joints},
+       {"skeleton", kHips},
+       {"inverseBindMatrices", g.accessor(inverse_bind, kFloat, "MAT4", 16, false)}}};
+}
 
+// The walk and idle clips, linear samplers over one shared time accessor per clip.
+void add_animations(GltfBuilder& g, const std::vector<Bone>& bones) {
   for (const Clip& clip : {make_walk(bones), make_idle(bones)}) {
     const int input = g.accessor(clip.times, kFloat, "SCALAR", 1, true);
     nlohmann::json anim = {{"name", clip.name}};
@@ -572,9 +581,20 @@ std::vector<std::uint8_t> build_glb() {
           {{"sampler", anim["samplers"].size() - 1},
            {"target", {{"node", t.bone}, {"path", t.translation ? "translation" : "rotation"}}}});
     }
-    j["animations"].push_back(anim);
+    g.json["animations"].push_back(anim);
   }
-  j["buffers"] = {{{"byteLength", (g.bin.size() + 3) / 4 * 4}}};
+}
+
+// The accessors go into the binary chunk in call order: mesh, skin, animations.
+std::vector<std::uint8_t> build_glb() {
+  const auto bones = make_bones();
+  GltfBuilder g;
+  add_nodes(g.json, bones);
+  add_materials(g.json);
+  add_mesh(g);
+  add_skin(g, bones);
+  add_animations(g, bones);
+  g.json["buffers"] = {{{"byteLength", (g.bin.size() + 3) / 4 * 4}}};
   return g.glb();
 }
 
