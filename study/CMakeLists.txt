@@ -1,7 +1,6 @@
 # study: stimulus-set design (manifest), study plan, imports of rating exports, per-video labels,
 # the study database (SQLite), the live study server. May use common, scenarios, sim, SQLite3,
 # nlohmann-json, toml++, cpp-httplib.
-# The study site (site*.cpp, web engineer) adds its sources to the list below.
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(tomlplusplus REQUIRED)

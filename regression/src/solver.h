@@ -20,7 +20,7 @@ std::optional<Solution> solve_least_squares(const Eigen::MatrixXd& x, const Eige
                                             double lambda, bool want_details = true);
 
 /// The regression row of one video: (1, x) with an intercept, else x, x normalised by the paper's
-/// table (DESIGN.md §2).
+/// table (docs/study-design.md).
 Eigen::RowVectorXd design_row(const MotionParameters& p, bool intercept);
 
 /// The coefficient names in design-row order ("intercept" first when present).

@@ -1,7 +1,7 @@
 #pragma once
 // ORCA building blocks with RVO2's float32 arithmetic: half-plane ("line") construction for agents
 // and obstacle edges, and the incremental linear programs. Every expression keeps the reference
-// library's evaluation order (see notes/orca-semantics.md §7); reordering a sum changes the bits.
+// library's evaluation order (docs/simulator.md); reordering a sum changes the bits.
 #include <cstddef>
 #include <cstdint>
 #include <span>

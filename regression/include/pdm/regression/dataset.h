@@ -17,7 +17,7 @@ namespace pdm::regression {
 struct Observation {
   std::string video;            ///< e.g. "PT-03"
   std::string scenario;         ///< e.g. "pass_through"
-  MotionParameters parameters;  ///< raw values in the units of DESIGN.md §2
+  MotionParameters parameters;  ///< raw values in the units of docs/study-design.md
   double d = 0;                 ///< dominance label (nominally in [0, 1])
   long line = 0;                ///< source line, for error messages (0 when not from a file)
 };

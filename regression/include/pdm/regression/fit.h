@@ -1,6 +1,6 @@
 #pragma once
 // Multiple linear regression of the dominance label d on the normalised motion parameters x
-// (DESIGN.md §2-§3). The paper's form has no intercept; an intercept and a ridge penalty are
+// (docs/model.md §1-§2). The paper's form has no intercept; an intercept and a ridge penalty are
 // explicit options, never silent replacements. Solved by column-pivoting Householder QR.
 #include <cstdint>
 #include <optional>
@@ -55,7 +55,7 @@ struct FitResult {
   std::vector<double> residuals;
   std::vector<double> leverage;  ///< diagonal of the hat matrix (ridge: X(X'X+λI)⁻¹X')
 
-  /// The five motion coefficients D in DESIGN.md §2 order.
+  /// The five motion coefficients D in the paper's parameter order (docs/study-design.md).
   std::array<double, 5> motion_coefficients() const;
   double intercept() const;  ///< 0 unless form is intercept
 };
@@ -74,7 +74,7 @@ struct LoocvResult {
   double max_shortcut_difference = 0;  ///< max_i |refit - shortcut| (≈ 1e-15 expected)
 };
 
-/// Leave-one-out cross-validation of the paper's error (DESIGN.md §3).
+/// Leave-one-out cross-validation of the paper's error (docs/model.md §2).
 LoocvResult leave_one_out(const Dataset& data, const FitOptions& options);
 
 enum class BootstrapMethod {

@@ -27,7 +27,7 @@ struct FitStatistics {
 
 /// Coefficients of one fit (the pooled one, or one scenario's).
 struct ModelCoefficients {
-  std::array<double, 5> d{};  ///< D in DESIGN.md §2 order
+  std::array<double, 5> d{};  ///< D in the paper's parameter order (docs/study-design.md)
   double intercept = 0;
 };
 
@@ -110,10 +110,10 @@ struct Prediction {
 };
 Prediction predict(const Model& model, const MotionParameters& p, std::string_view scenario = {});
 
-/// "neighbor_dist=20,radius=1.1": keys of DESIGN.md §2; unnamed keys keep the model's defaults.
+/// "neighbor_dist=20,radius=1.1": the parameter keys of docs/formats.md; unnamed keys keep the model's defaults.
 /// Throws InputError naming the key or value.
 MotionParameters parse_parameter_assignments(std::string_view text, const Model& model);
-/// "a,b,c,d,e": the five values in DESIGN.md §2 order.
+/// "a,b,c,d,e": the five values in the paper's parameter order (docs/study-design.md).
 MotionParameters parse_parameter_list(std::string_view text);
 
 /// A human-readable summary (form, D, normalisation, data, statistics), several lines.

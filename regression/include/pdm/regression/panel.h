@@ -78,7 +78,7 @@ std::vector<Rating> panel_ratings(const Panel& panel, bool attentive_only = true
 /// Labels (the paper's formula on item means) joined with the videos' parameters.
 Dataset panel_dataset(std::span<const PanelVideo> videos, std::span<const Rating> ratings);
 
-/// Test helper for recovery studies (the study engineer owns real plan generation):
+/// A plan for recovery studies and tests (study/'s make_plan makes the plans of real studies):
 /// `participants` slots spread evenly over the scenarios, each seeing `per_participant` of its
 /// scenario's videos so that every video is shown equally often (±1), order shuffled.
 std::vector<PlanSlot> balanced_plan(std::span<const PanelVideo> videos, int participants,

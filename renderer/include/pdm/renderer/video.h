@@ -66,7 +66,7 @@ FrameSequence render_sequence(const RenderScene& scene, const sim::Trajectory& t
 /// H.264 (libx264, yuv420p, BT.709 tags, High profile, GOP 60) in MP4 with +faststart, written to
 /// a temporary name beside `path` and renamed on finish(). With a fixed encoder thread count the
 /// bytes depend only on the frames and settings (on AVX-512 CPUs x264 is held at its AVX2 level,
-/// because its AVX-512 code, now and then, wrote other bytes while another encoder ran).
+/// because its AVX-512 code at times writes other bytes while another encoder runs).
 class Mp4Writer {
  public:
   Mp4Writer(const std::filesystem::path& path, int width, int height,

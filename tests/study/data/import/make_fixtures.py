@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the hand-made import fixtures byte by byte (kept for provenance; the .csv/.json files
-beside it are the committed fixtures). Each file carries the quirks of
-../shared/notes/study-formats.md §2 listed in its comment below. Run from this folder."""
+beside it are the committed fixtures). Each file carries the download and spreadsheet quirks
+listed in its comment below (the ones parse_mturk_batch_results reads, study/include/pdm/study/
+mturk.h). Run from this folder."""
 
 FIXED = ["HITId", "HITTypeId", "Title", "Description", "Keywords", "Reward", "CreationTime",
          "MaxAssignments", "RequesterAnnotation", "AssignmentDurationInSeconds",
