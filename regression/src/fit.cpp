@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "enum_names.h"
 #include "pdm/common/error.h"
 #include "pdm/common/random.h"
 #include "pdm/common/text.h"
@@ -63,22 +64,21 @@ std::vector<std::string> coefficient_keys(bool intercept) {
 
 }  // namespace detail
 
+namespace {
+
+constexpr detail::EnumNames<FitForm, 3> kFormNames{{{{FitForm::no_intercept, "no_intercept"},
+                                                     {FitForm::intercept, "intercept"},
+                                                     {FitForm::ridge, "ridge"}}}};
+
+}  // namespace
+
 std::string_view form_name(FitForm form) {
-  switch (form) {
-    case FitForm::no_intercept:
-      return "no_intercept";
-    case FitForm::intercept:
-      return "intercept";
-    case FitForm::ridge:
-      return "ridge";
-  }
-  return "?";
+  return kFormNames.name(form);
 }
 
 FitForm parse_form(std::string_view text) {
-  for (auto f : {FitForm::no_intercept, FitForm::intercept, FitForm::ridge})
-    if (text == form_name(f)) return f;
-  throw InputError("form: expected no_intercept|intercept|ridge, got '" + std::string(text) + "'");
+  if (const auto form = kFormNames.parse(text)) return *form;
+  throw InputError("form: expected " + kFormNames.choices() + ", got '" + std::string(text) + "'");
 }
 
 std::array<double, 5> FitResult::motion_coefficients() const {

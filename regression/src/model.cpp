@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "enum_names.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
@@ -44,22 +45,21 @@ double Model::predict(const MotionParameters& p, std::string_view scenario) cons
   return d;
 }
 
+namespace {
+
+constexpr detail::EnumNames<ModelKind, 3> kModelKindNames{
+    {{{ModelKind::ols, "ols"}, {ModelKind::mixed, "mixed"}, {ModelKind::ordinal, "ordinal"}}}};
+
+}  // namespace
+
 std::string_view model_kind_name(ModelKind kind) {
-  switch (kind) {
-    case ModelKind::ols:
-      return "ols";
-    case ModelKind::mixed:
-      return "mixed";
-    case ModelKind::ordinal:
-      return "ordinal";
-  }
-  return "?";
+  return kModelKindNames.name(kind);
 }
 
 ModelKind parse_model_kind(std::string_view text) {
-  for (auto k : {ModelKind::ols, ModelKind::mixed, ModelKind::ordinal})
-    if (text == model_kind_name(k)) return k;
-  throw InputError("--model: expected ols|mixed|ordinal, got '" + std::string(text) + "'");
+  if (const auto kind = kModelKindNames.parse(text)) return *kind;
+  throw InputError("--model: expected " + kModelKindNames.choices() + ", got '" +
+                   std::string(text) + "'");
 }
 
 std::string model_form_text(const Model& m) {
