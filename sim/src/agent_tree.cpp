@@ -58,16 +58,13 @@ std::vector<std::uint32_t> AgentTree::order() const {
   return out;
 }
 
-void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node_index,
-                                int task_depth) {
-  Node& node = nodes_[node_index];
-  node.begin = begin;
-  node.end = end;
-  float min_x = entries_[begin].position.x;
+// The box of the node's agents [node.begin, node.end).
+void AgentTree::set_bounding_box(Node& node) const {
+  float min_x = entries_[node.begin].position.x;
   float max_x = min_x;
-  float min_y = entries_[begin].position.y;
+  float min_y = entries_[node.begin].position.y;
   float max_y = min_y;
-  for (std::uint32_t i = begin + 1; i < end; ++i) {
+  for (std::uint32_t i = node.begin + 1; i < node.end; ++i) {
     const Vec2 p = entries_[i].position;
     max_x = std::max(max_x, p.x);
     min_x = std::min(min_x, p.x);
@@ -78,15 +75,10 @@ void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uin
   node.box[kMaxX] = max_x;
   node.box[kMinY] = min_y;
   node.box[kMaxY] = max_y;
-  node.split_axis = kNoSplit;
-  if (end - begin <= kMaxLeafSize) {
-    copy_leaf(begin, end);
-    return;
-  }
+}
 
-  // Split across the longer side (x only when strictly wider) at the box midpoint.
-  const bool vertical = max_x - min_x > max_y - min_y;
-  const float split = vertical ? 0.5F * (max_x + min_x) : 0.5F * (max_y + min_y);
+std::uint32_t AgentTree::partition_entries(std::uint32_t begin, std::uint32_t end, bool vertical,
+                                           float split) {
   const auto coord = [vertical](const Entry& e) { return vertical ? e.position.x : e.position.y; };
   std::uint32_t left = begin;
   std::uint32_t right = end;
@@ -101,12 +93,33 @@ void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uin
       --right;
     }
   }
+  return left;
+}
+
+void AgentTree::build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node_index,
+                                int task_depth) {
+  Node& node = nodes_[node_index];
+  node.begin = begin;
+  node.end = end;
+  set_bounding_box(node);
+  node.split_axis = kNoSplit;
+  if (end - begin <= kMaxLeafSize) {
+    copy_leaf(begin, end);
+    return;
+  }
+
+  // Split across the longer side (x only when strictly wider) at the box midpoint.
+  const float width = node.box[kMaxX] - node.box[kMinX];
+  const float height = node.box[kMaxY] - node.box[kMinY];
+  const bool vertical = width > height;
+  const float split = vertical ? 0.5F * (node.box[kMaxX] + node.box[kMinX])
+                               : 0.5F * (node.box[kMaxY] + node.box[kMinY]);
+  std::uint32_t left = partition_entries(begin, end, vertical, split);
   node.split = split;
   node.split_axis = vertical ? kSplitX : kSplitY;
   if (left == begin) {
     // Everything on one side (coincident points): force one agent left.
     ++left;
-    ++right;
     node.split_axis = kNoSplit;  // the split value no longer separates the children
   }
   node.left = node_index + 1;

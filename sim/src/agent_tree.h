@@ -121,6 +121,11 @@ class AgentTree {
   }
 
   void build_recursive(std::uint32_t begin, std::uint32_t end, std::uint32_t node, int task_depth);
+  void set_bounding_box(Node& node) const;
+  // Reorders entries [begin, end) so those with coordinate < split come first; returns the
+  // first index of the rest.
+  std::uint32_t partition_entries(std::uint32_t begin, std::uint32_t end, bool vertical,
+                                  float split);
   void copy_leaf(std::uint32_t begin, std::uint32_t end);
 
   // Squared distances from p to the boxes of a node's two children, each summed in RVO2's

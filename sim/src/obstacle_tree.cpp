@@ -40,23 +40,24 @@ std::pair<std::size_t, std::size_t> balance(std::size_t left, std::size_t right)
   return {std::max(left, right), std::min(left, right)};
 }
 
-}  // namespace
+struct Split {
+  std::size_t edge = 0;  ///< index into the edge list of the splitting edge
+  std::size_t left = 0, right = 0;
+};
 
-std::int32_t ObstacleTree::build_recursive(const std::vector<std::uint32_t>& edges) {
-  if (edges.empty()) return -1;
-
-  std::size_t optimal_split = 0;
-  std::size_t min_left = edges.size();
-  std::size_t min_right = edges.size();
+// The edge whose line splits the others most evenly (RVO2's order: the first best one).
+Split best_split(std::span<const ObstacleVertex> vertices,
+                 const std::vector<std::uint32_t>& edges) {
+  Split best{0, edges.size(), edges.size()};
   for (std::size_t i = 0; i < edges.size(); ++i) {
     std::size_t left_size = 0;
     std::size_t right_size = 0;
-    const Vec2 i1 = vertices_[edges[i]].point;
-    const Vec2 i2 = vertices_[vertices_[edges[i]].next].point;
+    const Vec2 i1 = vertices[edges[i]].point;
+    const Vec2 i2 = vertices[vertices[edges[i]].next].point;
     for (std::size_t j = 0; j < edges.size(); ++j) {
       if (i == j) continue;
-      const float j1_left = left_of(i1, i2, vertices_[edges[j]].point);
-      const float j2_left = left_of(i1, i2, vertices_[vertices_[edges[j]].next].point);
+      const float j1_left = left_of(i1, i2, vertices[edges[j]].point);
+      const float j2_left = left_of(i1, i2, vertices[vertices[edges[j]].next].point);
       if (j1_left >= -kEpsilon && j2_left >= -kEpsilon) {
         ++left_size;
       } else if (j1_left <= kEpsilon && j2_left <= kEpsilon) {
@@ -66,24 +67,26 @@ std::int32_t ObstacleTree::build_recursive(const std::vector<std::uint32_t>& edg
         ++right_size;
       }
       // Early exit: this candidate can no longer beat the best one.
-      if (balance(left_size, right_size) >= balance(min_left, min_right)) break;
+      if (balance(left_size, right_size) >= balance(best.left, best.right)) break;
     }
-    if (balance(left_size, right_size) < balance(min_left, min_right)) {
-      min_left = left_size;
-      min_right = right_size;
-      optimal_split = i;
-    }
+    if (balance(left_size, right_size) < balance(best.left, best.right))
+      best = {i, left_size, right_size};
   }
+  return best;
+}
 
-  std::vector<std::uint32_t> left_edges;
-  std::vector<std::uint32_t> right_edges;
-  left_edges.reserve(min_left);
-  right_edges.reserve(min_right);
-  const std::uint32_t split_vertex = edges[optimal_split];
+}  // namespace
+
+// Sorts the edges other than the split's to its left and right; an edge across the splitting
+// line is cut at the crossing point into a new vertex, one part on each side.
+void ObstacleTree::split_edges(const std::vector<std::uint32_t>& edges, std::size_t split,
+                               std::vector<std::uint32_t>& left_edges,
+                               std::vector<std::uint32_t>& right_edges) {
+  const std::uint32_t split_vertex = edges[split];
   const Vec2 i1 = vertices_[split_vertex].point;
   const Vec2 i2 = vertices_[vertices_[split_vertex].next].point;
   for (std::size_t j = 0; j < edges.size(); ++j) {
-    if (j == optimal_split) continue;
+    if (j == split) continue;
     const std::uint32_t j1_index = edges[j];
     const std::uint32_t j2_index = vertices_[j1_index].next;
     const Vec2 j1 = vertices_[j1_index].point;
@@ -95,7 +98,6 @@ std::int32_t ObstacleTree::build_recursive(const std::vector<std::uint32_t>& edg
     } else if (j1_left <= kEpsilon && j2_left <= kEpsilon) {
       right_edges.push_back(j1_index);
     } else {
-      // Edge j straddles the splitting line: cut it at the crossing point.
       const float t = det(i2 - i1, j1 - i1) / det(i2 - i1, j1 - j2);
       ObstacleVertex cut;
       cut.point = j1 + t * (j2 - j1);
@@ -116,9 +118,19 @@ std::int32_t ObstacleTree::build_recursive(const std::vector<std::uint32_t>& edg
       }
     }
   }
+}
+
+std::int32_t ObstacleTree::build_recursive(const std::vector<std::uint32_t>& edges) {
+  if (edges.empty()) return -1;
+  const Split split = best_split(vertices_, edges);
+  std::vector<std::uint32_t> left_edges;
+  std::vector<std::uint32_t> right_edges;
+  left_edges.reserve(split.left);
+  right_edges.reserve(split.right);
+  split_edges(edges, split.edge, left_edges, right_edges);
 
   const auto node = static_cast<std::int32_t>(nodes_.size());
-  nodes_.push_back(Node{split_vertex, -1, -1});
+  nodes_.push_back(Node{edges[split.edge], -1, -1});
   const std::int32_t left = build_recursive(left_edges);
   const std::int32_t right = build_recursive(right_edges);
   nodes_[static_cast<std::size_t>(node)].left = left;

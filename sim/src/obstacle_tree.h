@@ -48,6 +48,8 @@ class ObstacleTree {
     std::int32_t right = -1;
   };
   std::int32_t build_recursive(const std::vector<std::uint32_t>& edges);
+  void split_edges(const std::vector<std::uint32_t>& edges, std::size_t split,
+                   std::vector<std::uint32_t>& left_edges, std::vector<std::uint32_t>& right_edges);
   void query_recursive(std::int32_t node, Vec2 position, float range_sq,
                        std::vector<ObstacleNeighbor>& out) const;
 

@@ -31,94 +31,117 @@ bool already_covered(const SelfParams& self, Vec2 rel1, Vec2 rel2, std::span<con
   return false;
 }
 
-// Half-plane of one obstacle edge (first vertex `v1`); appends nothing when the edge is
-// covered, ignorable, or its nearest boundary is a foreign leg.
-void obstacle_line(const SelfParams& self, std::uint32_t v1_index,
-                   std::span<const ObstacleVertex> vertices, std::vector<Line>& lines) {
-  const ObstacleVertex* obstacle1 = &vertices[v1_index];
-  const ObstacleVertex* obstacle2 = &vertices[obstacle1->next];
-  const Vec2 rel1 = obstacle1->point - self.position;
-  const Vec2 rel2 = obstacle2->point - self.position;
-  if (already_covered(self, rel1, rel2, lines)) return;
+// The agent's position relative to an edge (vertices `o1`, `o2`): s = the projection of the
+// agent on the edge (0 at o1, 1 at o2) and the squared distances to both vertices and the line.
+struct EdgeGeometry {
+  Vec2 rel1, rel2;
+  float dist_sq1, dist_sq2, radius_sq, s, dist_sq_line;
+};
 
-  const float radius = self.obstacle_radius_m;
-  const float inv_t = self.inv_time_horizon_obst;
-  const float dist_sq1 = abs_sq(rel1);
-  const float dist_sq2 = abs_sq(rel2);
-  const float radius_sq = sqr(radius);
-  const Vec2 obstacle_vector = obstacle2->point - obstacle1->point;
-  const float s = dot(-rel1, obstacle_vector) / abs_sq(obstacle_vector);
-  const float dist_sq_line = abs_sq(-rel1 - s * obstacle_vector);
+EdgeGeometry edge_geometry(const SelfParams& self, Vec2 rel1, Vec2 rel2, const ObstacleVertex& o1,
+                           const ObstacleVertex& o2) {
+  EdgeGeometry g;
+  g.rel1 = rel1;
+  g.rel2 = rel2;
+  g.dist_sq1 = abs_sq(rel1);
+  g.dist_sq2 = abs_sq(rel2);
+  g.radius_sq = sqr(self.obstacle_radius_m);
+  const Vec2 obstacle_vector = o2.point - o1.point;
+  g.s = dot(-rel1, obstacle_vector) / abs_sq(obstacle_vector);
+  g.dist_sq_line = abs_sq(-rel1 - g.s * obstacle_vector);
+  return g;
+}
 
-  // Already overlapping the left vertex, the right vertex or the segment.
-  if (s < 0.0F && dist_sq1 <= radius_sq) {
-    if (obstacle1->convex) lines.push_back({Vec2(), normalize(Vec2(-rel1.y, rel1.x))});
-    return;
+// Already overlapping the left vertex, the right vertex or the segment: appends the half-plane
+// that pushes the agent out (none when another edge handles it) and returns true.
+bool collision_line(const EdgeGeometry& g, const ObstacleVertex& o1, const ObstacleVertex& o2,
+                    std::vector<Line>& lines) {
+  if (g.s < 0.0F && g.dist_sq1 <= g.radius_sq) {
+    if (o1.convex) lines.push_back({Vec2(), normalize(Vec2(-g.rel1.y, g.rel1.x))});
+    return true;
   }
-  if (s > 1.0F && dist_sq2 <= radius_sq) {
+  if (g.s > 1.0F && g.dist_sq2 <= g.radius_sq) {
     // Skipped when non-convex or when the next edge will handle this vertex.
-    if (obstacle2->convex && det(rel2, obstacle2->unit_dir) >= 0.0F) {
-      lines.push_back({Vec2(), normalize(Vec2(-rel2.y, rel2.x))});
+    if (o2.convex && det(g.rel2, o2.unit_dir) >= 0.0F) {
+      lines.push_back({Vec2(), normalize(Vec2(-g.rel2.y, g.rel2.x))});
     }
-    return;
+    return true;
   }
-  if (s >= 0.0F && s <= 1.0F && dist_sq_line <= radius_sq) {
-    lines.push_back({Vec2(), -obstacle1->unit_dir});
-    return;
+  if (g.s >= 0.0F && g.s <= 1.0F && g.dist_sq_line <= g.radius_sq) {
+    lines.push_back({Vec2(), -o1.unit_dir});
+    return true;
   }
+  return false;
+}
 
-  // No collision: legs of the truncated velocity obstacle.
-  Vec2 left_leg_dir;
-  Vec2 right_leg_dir;
-  if (s < 0.0F && dist_sq_line <= radius_sq) {
+// The legs of the truncated velocity obstacle and the vertices they start from (one vertex
+// when the edge is seen obliquely); a foreign leg is the neighbouring edge's direction.
+struct Legs {
+  const ObstacleVertex* obstacle1;
+  const ObstacleVertex* obstacle2;
+  Vec2 left_dir, right_dir;
+  bool left_foreign = false, right_foreign = false;
+};
+
+// False when the edge is seen obliquely past a non-convex vertex (no half-plane).
+bool legs_of(const SelfParams& self, const EdgeGeometry& g,
+             std::span<const ObstacleVertex> vertices, Legs& legs) {
+  const float radius = self.obstacle_radius_m;
+  const ObstacleVertex*& obstacle1 = legs.obstacle1;
+  const ObstacleVertex*& obstacle2 = legs.obstacle2;
+  if (g.s < 0.0F && g.dist_sq_line <= g.radius_sq) {
     // Seen obliquely: the left vertex alone defines both legs.
-    if (!obstacle1->convex) return;
+    if (!obstacle1->convex) return false;
     obstacle2 = obstacle1;
-    const float leg1 = std::sqrt(dist_sq1 - radius_sq);
-    left_leg_dir = left_leg(rel1, leg1, radius, dist_sq1);
-    right_leg_dir = right_leg(rel1, leg1, radius, dist_sq1);
-  } else if (s > 1.0F && dist_sq_line <= radius_sq) {
-    if (!obstacle2->convex) return;
+    const float leg1 = std::sqrt(g.dist_sq1 - g.radius_sq);
+    legs.left_dir = left_leg(g.rel1, leg1, radius, g.dist_sq1);
+    legs.right_dir = right_leg(g.rel1, leg1, radius, g.dist_sq1);
+  } else if (g.s > 1.0F && g.dist_sq_line <= g.radius_sq) {
+    if (!obstacle2->convex) return false;
     obstacle1 = obstacle2;
-    const float leg2 = std::sqrt(dist_sq2 - radius_sq);
-    left_leg_dir = left_leg(rel2, leg2, radius, dist_sq2);
-    right_leg_dir = right_leg(rel2, leg2, radius, dist_sq2);
+    const float leg2 = std::sqrt(g.dist_sq2 - g.radius_sq);
+    legs.left_dir = left_leg(g.rel2, leg2, radius, g.dist_sq2);
+    legs.right_dir = right_leg(g.rel2, leg2, radius, g.dist_sq2);
   } else {
     if (obstacle1->convex) {
-      left_leg_dir = left_leg(rel1, std::sqrt(dist_sq1 - radius_sq), radius, dist_sq1);
+      legs.left_dir = left_leg(g.rel1, std::sqrt(g.dist_sq1 - g.radius_sq), radius, g.dist_sq1);
     } else {
-      left_leg_dir = -obstacle1->unit_dir;  // leg extends the cutoff line
+      legs.left_dir = -obstacle1->unit_dir;  // leg extends the cutoff line
     }
     if (obstacle2->convex) {
-      right_leg_dir = right_leg(rel2, std::sqrt(dist_sq2 - radius_sq), radius, dist_sq2);
+      legs.right_dir = right_leg(g.rel2, std::sqrt(g.dist_sq2 - g.radius_sq), radius, g.dist_sq2);
     } else {
-      right_leg_dir = obstacle1->unit_dir;
+      legs.right_dir = obstacle1->unit_dir;
     }
   }
-
   // A leg pointing into the neighbouring edge is replaced by that edge ("foreign" leg).
   const ObstacleVertex& left_neighbor = vertices[obstacle1->prev];
-  bool left_foreign = false;
-  bool right_foreign = false;
-  if (obstacle1->convex && det(left_leg_dir, -left_neighbor.unit_dir) >= 0.0F) {
-    left_leg_dir = -left_neighbor.unit_dir;
-    left_foreign = true;
+  if (obstacle1->convex && det(legs.left_dir, -left_neighbor.unit_dir) >= 0.0F) {
+    legs.left_dir = -left_neighbor.unit_dir;
+    legs.left_foreign = true;
   }
-  if (obstacle2->convex && det(right_leg_dir, obstacle2->unit_dir) <= 0.0F) {
-    right_leg_dir = obstacle2->unit_dir;
-    right_foreign = true;
+  if (obstacle2->convex && det(legs.right_dir, obstacle2->unit_dir) <= 0.0F) {
+    legs.right_dir = obstacle2->unit_dir;
+    legs.right_foreign = true;
   }
+  return true;
+}
 
-  const Vec2 left_cutoff = inv_t * (obstacle1->point - self.position);
-  const Vec2 right_cutoff = inv_t * (obstacle2->point - self.position);
+// Projects the current velocity onto the velocity obstacle's boundary (cutoff circle at either
+// end, cutoff segment, or a leg) and appends that half-plane; none when the nearest boundary is
+// a foreign leg.
+void velocity_obstacle_line(const SelfParams& self, const Legs& legs, std::vector<Line>& lines) {
+  const float radius = self.obstacle_radius_m;
+  const float inv_t = self.inv_time_horizon_obst;
+  const Vec2 left_cutoff = inv_t * (legs.obstacle1->point - self.position);
+  const Vec2 right_cutoff = inv_t * (legs.obstacle2->point - self.position);
   const Vec2 cutoff_vec = right_cutoff - left_cutoff;
-  const bool single_vertex = obstacle1 == obstacle2;
+  const bool single_vertex = legs.obstacle1 == legs.obstacle2;
   const Vec2 v = self.velocity;
 
-  // Project the current velocity onto the velocity obstacle's boundary.
   const float t = single_vertex ? 0.5F : dot(v - left_cutoff, cutoff_vec) / abs_sq(cutoff_vec);
-  const float t_left = dot(v - left_cutoff, left_leg_dir);
-  const float t_right = dot(v - right_cutoff, right_leg_dir);
+  const float t_left = dot(v - left_cutoff, legs.left_dir);
+  const float t_right = dot(v - right_cutoff, legs.right_dir);
 
   if ((t < 0.0F && t_left < 0.0F) || (single_vertex && t_left < 0.0F && t_right < 0.0F)) {
     const Vec2 unit_w = normalize(v - left_cutoff);
@@ -135,24 +158,41 @@ void obstacle_line(const SelfParams& self, std::uint32_t v1_index,
   const float dist_sq_cutoff =
       (t < 0.0F || t > 1.0F || single_vertex) ? kInf : abs_sq(v - (left_cutoff + t * cutoff_vec));
   const float dist_sq_left =
-      t_left < 0.0F ? kInf : abs_sq(v - (left_cutoff + t_left * left_leg_dir));
+      t_left < 0.0F ? kInf : abs_sq(v - (left_cutoff + t_left * legs.left_dir));
   const float dist_sq_right =
-      t_right < 0.0F ? kInf : abs_sq(v - (right_cutoff + t_right * right_leg_dir));
+      t_right < 0.0F ? kInf : abs_sq(v - (right_cutoff + t_right * legs.right_dir));
 
   Line line;
   if (dist_sq_cutoff <= dist_sq_left && dist_sq_cutoff <= dist_sq_right) {
-    line.direction = -obstacle1->unit_dir;
+    line.direction = -legs.obstacle1->unit_dir;
     line.point = left_cutoff + radius * inv_t * Vec2(-line.direction.y, line.direction.x);
   } else if (dist_sq_left <= dist_sq_right) {
-    if (left_foreign) return;
-    line.direction = left_leg_dir;
+    if (legs.left_foreign) return;
+    line.direction = legs.left_dir;
     line.point = left_cutoff + radius * inv_t * Vec2(-line.direction.y, line.direction.x);
   } else {
-    if (right_foreign) return;
-    line.direction = -right_leg_dir;
+    if (legs.right_foreign) return;
+    line.direction = -legs.right_dir;
     line.point = right_cutoff + radius * inv_t * Vec2(-line.direction.y, line.direction.x);
   }
   lines.push_back(line);
+}
+
+// Half-plane of one obstacle edge (first vertex `v1`), RVO2's computeNewVelocity obstacle
+// loop: appends nothing when the edge is covered, ignorable, or its nearest boundary is a
+// foreign leg.
+void obstacle_line(const SelfParams& self, std::uint32_t v1_index,
+                   std::span<const ObstacleVertex> vertices, std::vector<Line>& lines) {
+  const ObstacleVertex& obstacle1 = vertices[v1_index];
+  const ObstacleVertex& obstacle2 = vertices[obstacle1.next];
+  const Vec2 rel1 = obstacle1.point - self.position;
+  const Vec2 rel2 = obstacle2.point - self.position;
+  if (already_covered(self, rel1, rel2, lines)) return;
+  const EdgeGeometry g = edge_geometry(self, rel1, rel2, obstacle1, obstacle2);
+  if (collision_line(g, obstacle1, obstacle2, lines)) return;
+  Legs legs{&obstacle1, &obstacle2, Vec2(), Vec2()};
+  if (!legs_of(self, g, vertices, legs)) return;
+  velocity_obstacle_line(self, legs, lines);
 }
 
 // linearProgram1: optimum on line `line_no` subject to the disc and lines [0, line_no).
