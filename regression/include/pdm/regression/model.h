@@ -110,8 +110,8 @@ struct Prediction {
 };
 Prediction predict(const Model& model, const MotionParameters& p, std::string_view scenario = {});
 
-/// "neighbor_dist=20,radius=1.1": the parameter keys of docs/formats.md; unnamed keys keep the model's defaults.
-/// Throws InputError naming the key or value.
+/// "neighbor_dist=20,radius=1.1": the parameter keys of docs/formats.md; unnamed keys keep the
+/// model's defaults. Throws InputError naming the key or value.
 MotionParameters parse_parameter_assignments(std::string_view text, const Model& model);
 /// "a,b,c,d,e": the five values in the paper's parameter order (docs/study-design.md).
 MotionParameters parse_parameter_list(std::string_view text);
