@@ -31,9 +31,10 @@ class Progress;
 
 namespace pdm::identify {
 
-/// Where the filter looks for each parameter (DESIGN.md §2 order). Wider than the study box so that
-/// real pedestrians (slower than the study's 1.2 m/s minimum, say) are representable; dominance is
-/// computed from values clamped to the study box, and estimates outside it are flagged.
+/// Where the filter looks for each parameter (in the order of pdm/common/motion_parameters.h).
+/// Wider than the study box so that real pedestrians (slower than the study's 1.2 m/s minimum, say)
+/// are representable; dominance is computed from values clamped to the study box, and estimates
+/// outside it are flagged.
 struct ParameterSupport {
   MotionParameters min{2.0, 1.0, 0.5, 0.15, 0.3};
   MotionParameters max{32.0, 40.0, 26.0, 2.2, 2.6};
