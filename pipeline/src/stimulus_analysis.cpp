@@ -49,10 +49,9 @@ std::vector<VariantRun> run_variants(const study::Manifest& m, const std::string
   return out;
 }
 
-// Blue (submissive) to red (dominant), linear in dominance over the set's range.
+// The figures' dominance colour, over the set's range of dominance.
 Color dominance_color(double d, double lo, double hi) {
-  const double t = hi > lo ? std::clamp((d - lo) / (hi - lo), 0.0, 1.0) : 0.5;
-  return {0.15 + 0.7 * t, 0.2, 0.85 - 0.7 * t};
+  return report::dominance_color(hi > lo ? (d - lo) / (hi - lo) : 0.5);
 }
 
 // Indices of the most dominant and most submissive question variants.

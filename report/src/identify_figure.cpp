@@ -6,24 +6,10 @@
 #include <map>
 
 #include "cairo_bytes.h"
+#include "pdm/report/plot.h"
 
 namespace pdm::report {
 namespace {
-
-struct Rgb {
-  double r, g, b;
-};
-
-// Dominance colour ramp (blue = submissive, yellow = dominant; after viridis' end points).
-Rgb ramp(double d) {
-  static const Rgb stops[] = {{0.27, 0.00, 0.33}, {0.13, 0.57, 0.55}, {0.99, 0.91, 0.14}};
-  d = std::clamp(d, 0.0, 1.0) * 2.0;
-  const int i = std::min(1, static_cast<int>(d));
-  const double t = d - i;
-  return {stops[i].r + t * (stops[i + 1].r - stops[i].r),
-          stops[i].g + t * (stops[i + 1].g - stops[i].g),
-          stops[i].b + t * (stops[i + 1].b - stops[i].b)};
-}
 
 constexpr int kWidth = 900, kHeight = 760, kMargin = 40, kBar = 70;
 
@@ -55,7 +41,7 @@ void draw_tracks(cairo_t* cr, const TopView& view, const identify::IdentifyResul
   for (const auto& r : result.frames) {
     auto it = previous.find(r.id);
     if (it != previous.end()) {
-      const Rgb c = ramp(r.dominance);
+      const Color c = dominance_color(r.dominance);
       cairo_set_source_rgb(cr, c.r, c.g, c.b);
       cairo_move_to(cr, view.px(it->second->x_m), view.py(it->second->y_m));
       cairo_line_to(cr, view.px(r.x_m), view.py(r.y_m));
@@ -68,7 +54,7 @@ void draw_tracks(cairo_t* cr, const TopView& view, const identify::IdentifyResul
 void draw_colour_bar(cairo_t* cr) {
   const double bx = kWidth - kBar + 10, by0 = kMargin, by1 = kHeight - kMargin;
   for (int i = 0; i < 100; ++i) {
-    const Rgb c = ramp(i / 99.0);
+    const Color c = dominance_color(i / 99.0);
     cairo_set_source_rgb(cr, c.r, c.g, c.b);
     const double ya = by1 - (by1 - by0) * (i + 1) / 100.0;
     cairo_rectangle(cr, bx, ya, 18, (by1 - by0) / 100.0 + 0.5);

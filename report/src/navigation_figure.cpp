@@ -25,12 +25,6 @@ using navigation::VehicleReport;
 
 constexpr double kPi = std::numbers::pi;
 
-// Blue (submissive, d = 0) to red (dominant, d = 1), as in the stimulus trajectory figures.
-Color dominance_color(double d) {
-  const double t = std::clamp(d, 0.0, 1.0);
-  return {0.15 + 0.7 * t, 0.2, 0.85 - 0.7 * t};
-}
-
 void set(cairo_t* cr, Color c, double alpha = 1.0) {
   cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
 }

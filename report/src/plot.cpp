@@ -13,6 +13,11 @@
 
 namespace pdm::report {
 
+Color dominance_color(double d) {
+  const double t = std::clamp(d, 0.0, 1.0);
+  return {0.15 + 0.7 * t, 0.2, 0.85 - 0.7 * t};
+}
+
 Color palette(size_t index) {
   static constexpr Color kColors[] = {
       {0.000, 0.447, 0.698}, {0.835, 0.369, 0.000}, {0.000, 0.620, 0.451}, {0.800, 0.475, 0.655},

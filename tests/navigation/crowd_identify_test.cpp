@@ -38,9 +38,10 @@ double prior_mean_dominance() {
 // min_success: the robot_corridor's robot is pushed back out of the corridor by the oncoming
 // pedestrians in some runs and times out (docs/navigation.md). That depends on the d_des it is
 // given: with the pedestrians' TRUE dominance as its estimate, 91 of 100 runs arrive (measured).
-// The goal for the gap to the true d_des is <= 0.05 (issue 14); it is asserted with
-// PDM_IDENTIFY_STRICT=1 in the environment (not reached: docs/navigation.md), otherwise the
-// looser 0.2 that bounds a broken estimator.
+// The gap to the true d_des is bounded by an independent reference: the same robots given the
+// prior-mean dominance for everyone (no perception). Perception must close that gap, not widen
+// it. The goal <= 0.05 (issue 14) is asserted with PDM_IDENTIFY_STRICT=1 in the environment (not
+// reached in the corridor: docs/navigation.md).
 void acceptance(const std::string& name, double min_success) {
   CrowdSettings s;
   s.seeds = 100;
@@ -55,15 +56,17 @@ void acceptance(const std::string& name, double min_success) {
             1e-9 + 0.05 * summary.unreachable_updates / std::max(1, summary.updates))
       << name;
   EXPECT_GT(summary.updates, 100 * 2) << name;
-  // ... and d_des from the estimates against the one from the true dominance.
-  const bool strict = std::getenv("PDM_IDENTIFY_STRICT") != nullptr;
-  EXPECT_LT(summary.gap_true_mean, strict ? 0.05 : 0.2) << name;
   EXPECT_GE(summary.success_rate, min_success) << name;
-  // Beside it: the robot given the prior-mean dominance for everyone (no perception).
+  // ... and d_des from the estimates against the one from the true dominance, beside the robots
+  // given the prior-mean dominance for everyone.
   const double prior_d = prior_mean_dominance();
   const auto prior_only = run_crowd(path, s, [prior_d](const ObservedWindow& w, std::uint64_t) {
     return std::vector<double>(w.positions.size(), prior_d);
   });
+  EXPECT_LT(summary.gap_true_mean, prior_only.gap_true_mean) << name;
+  if (std::getenv("PDM_IDENTIFY_STRICT") != nullptr) {
+    EXPECT_LE(summary.gap_true_mean, 0.05) << name;
+  }
   std::printf(
       "%s: success %.3f collision %.3f min distance %.3f m gap(est) %.4f gap(true) %.4f "
       "(goal 0.05: %s); prior-only estimator gap(true) %.4f\n",

@@ -47,6 +47,9 @@ struct Chart {
 
 /// Colour-blind-safe palette (Okabe-Ito order).
 Color palette(size_t index);
+/// The dominance colour of every figure: blue (submissive, d = 0) to red (dominant, d = 1),
+/// linear in d, clamped to [0, 1].
+Color dominance_color(double d);
 
 std::string render_png(const Chart& chart);  ///< PNG bytes
 std::string render_svg(const Chart& chart);  ///< SVG text
