@@ -28,9 +28,10 @@ std::string format_fixed(double value, int decimals) {
   return out;
 }
 
-std::string escape_html(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
+namespace {
+
+void append_escaped(std::string& out, std::string_view text, bool apostrophe) {
+  out.reserve(out.size() + text.size());
   for (char c : text) {
     switch (c) {
       case '&':
@@ -46,12 +47,28 @@ std::string escape_html(std::string_view text) {
         out += "&quot;";
         break;
       case '\'':
-        out += "&#39;";
-        break;
+        if (apostrophe) {
+          out += "&#39;";
+          break;
+        }
+        [[fallthrough]];
       default:
         out += c;
     }
   }
+}
+
+}  // namespace
+
+std::string escape_html(std::string_view text) {
+  std::string out;
+  append_escaped(out, text, true);
+  return out;
+}
+
+std::string escape_html_text(std::string_view text) {
+  std::string out;
+  append_escaped(out, text, false);
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include "pdm/report/report.h"
 
 #include "pdm/common/files.h"
+#include "pdm/common/text.h"
 
 namespace pdm::report {
 
@@ -31,29 +32,18 @@ std::string base64(std::string_view bytes) {
 namespace {
 
 std::string html_escape(std::string_view s) {
+  // Inline markdown: text between backticks becomes <code>; everything else is escaped text.
   std::string out;
   bool code = false;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '`':
-        out += code ? "</code>" : "<code>";
-        code = !code;
-        break;
-      default:
-        out += c;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= s.size(); ++i) {
+    if (i < s.size() && s[i] != '`') continue;
+    out += escape_html_text(s.substr(start, i - start));
+    if (i < s.size()) {
+      out += code ? "</code>" : "<code>";
+      code = !code;
     }
+    start = i + 1;
   }
   if (code) out += "</code>";
   return out;

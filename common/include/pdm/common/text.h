@@ -20,6 +20,8 @@ std::optional<long long> parse_int(std::string_view text);
 
 /// Escapes & < > " and ' for HTML text and attribute values (also valid XML).
 std::string escape_html(std::string_view text);
+/// Escapes & < > and " (not '): for HTML element text, where an apostrophe needs no escape.
+std::string escape_html_text(std::string_view text);
 
 std::string_view trim(std::string_view text);
 std::vector<std::string_view> split(std::string_view text, char delimiter);
