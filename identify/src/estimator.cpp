@@ -269,6 +269,13 @@ bool FilterEngine::predict_grid(Filter& f, sim::Vec2 position, sim::Vec2 velocit
   // Neighbour distance and max neighbours act only through the neighbour set: the k nearest
   // candidates, k = min(#within neighbour distance, max neighbours). The distinct k of this step
   // are predicted once each for every (horizon, radius); every cell maps onto one of them.
+  map_cells_to_neighbour_sets(f);
+  const bool interacted = predict_neighbour_sets(f, position, velocity, pref, dt_s);
+  f.p_interacting = interaction_probability(f);
+  return interacted;
+}
+
+void FilterEngine::map_cells_to_neighbour_sets(Filter& f) const {
   const auto& ax = grid_.axes;
   f.set_sizes.clear();
   f.set_of_cell.resize(ax[0].size() * ax[1].size());
@@ -289,6 +296,11 @@ bool FilterEngine::predict_grid(Filter& f, sim::Vec2 position, sim::Vec2 velocit
         std::lower_bound(f.set_sizes.begin(), f.set_sizes.end(), all[ij]) - f.set_sizes.begin());
   if (within.front() != within.back()) ++f.informative[kNeighbourDistance];
   if (within.back() > static_cast<std::size_t>(ax[1].rep.front())) ++f.informative[kMaxNeighbours];
+}
+
+bool FilterEngine::predict_neighbour_sets(Filter& f, sim::Vec2 position, sim::Vec2 velocity,
+                                          sim::Vec2 pref, double dt_s) const {
+  const auto& ax = grid_.axes;
   const std::size_t per_set = ax[2].size() * ax[3].size();
   const std::size_t n = f.set_sizes.size() * per_set;
   f.step_qx.resize(n), f.step_qy.resize(n), f.deviates.resize(n);
@@ -317,16 +329,22 @@ bool FilterEngine::predict_grid(Filter& f, sim::Vec2 position, sim::Vec2 velocit
         f.deviates[slot] = deviation > s_.interaction_threshold_mps;
         interacted = interacted || moved;
       }
+  return interacted;
+}
+
+double FilterEngine::interaction_probability(const Filter& f) const {
   // Posterior probability (before this step's update) that neighbours change the velocity.
-  f.p_interacting = 0;
+  const auto& ax = grid_.axes;
+  const std::size_t per_set = ax[2].size() * ax[3].size();
+  double p = 0;
   std::size_t c = 0;
   for (std::size_t i = 0; i < ax[0].size(); ++i)
     for (std::size_t j = 0; j < ax[1].size(); ++j) {
       const std::size_t base = f.set_of_cell[i * ax[1].size() + j] * per_set;
       for (std::size_t ab = 0; ab < per_set; ++ab, ++c)
-        if (f.deviates[base + ab]) f.p_interacting += f.post[c];
+        if (f.deviates[base + ab]) p += f.post[c];
     }
-  return interacted;
+  return p;
 }
 
 void FilterEngine::update_grid(Filter& f, const Sighting* seen, double dt_s,

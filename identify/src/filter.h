@@ -142,6 +142,12 @@ class FilterEngine {
                     double dt_s) const;
   // Adds the step's log-likelihood (evidence) to every cell after forgetting, then
   // summarise_grid.
+  // The phases of predict_grid: cells onto this step's distinct neighbour sets, one prediction
+  // per (set, horizon, radius), and the posterior probability that neighbours act now.
+  void map_cells_to_neighbour_sets(Filter& f) const;
+  bool predict_neighbour_sets(Filter& f, sim::Vec2 position, sim::Vec2 velocity, sim::Vec2 pref,
+                              double dt_s) const;
+  double interaction_probability(const Filter& f) const;
   void update_grid(Filter& f, const Sighting* seen, double dt_s, double pred_var) const;
   // Advances the ORCA model over dt_s from (position, velocity); returns the end position.
   sim::Vec2 integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2 position,

@@ -84,18 +84,12 @@ void check(const ExactCrowd& crowd, std::size_t agent, std::span<const OracleObs
   }
 }
 
-}  // namespace
-
-std::vector<double> oracle_dominance(const regression::Model& model, const ExactCrowd& crowd,
-                                     std::size_t agent, std::array<double, 2> goal_xy,
-                                     double preferred_speed_mps,
-                                     std::span<const OracleObservations> observation_sets) {
-  check(crowd, agent, observation_sets);
-  if (observation_sets.empty()) return {};
-  const OracleGrid grid;
+/// Per observation set, the accumulated Gaussian log-likelihood of every grid cell: each
+/// annotation interval rolled out with ORCA from the exact state, scored against the annotation.
+std::vector<std::vector<double>> grid_log_likelihoods(
+    const OracleGrid& grid, const ExactCrowd& crowd, std::size_t agent, sim::Vec2 goal, float speed,
+    std::span<const OracleObservations> observation_sets) {
   const ExactView view{crowd, static_cast<float>(crowd.step_s)};
-  const sim::Vec2 goal{static_cast<float>(goal_xy[0]), static_cast<float>(goal_xy[1])};
-  const auto speed = static_cast<float>(preferred_speed_mps);
   const std::size_t sets = observation_sets.size();
   // A cell's representative predicts the track only approximately: 2 cm in quadrature.
   std::vector<double> var(sets);
@@ -129,23 +123,43 @@ std::vector<double> oracle_dominance(const regression::Model& model, const Exact
             ++c;
           }
   }
-  std::vector<double> out(sets);
-  for (std::size_t m = 0; m < sets; ++m) {
-    const double top = *std::max_element(log_lik[m].begin(), log_lik[m].end());
-    double total = 0, mean_d = 0;
-    std::size_t c = 0;
-    for (std::size_t i = 0; i < grid.nd.rep.size(); ++i)
-      for (std::size_t j = 0; j < grid.mn.rep.size(); ++j)
-        for (std::size_t g = 0; g < grid.tau.rep.size(); ++g)
-          for (std::size_t b = 0; b < grid.radius.rep.size(); ++b, ++c) {
-            const double w = grid.nd.mass[i] * grid.mn.mass[j] * grid.tau.mass[g] *
-                             grid.radius.mass[b] * std::exp(log_lik[m][c] - top);
-            total += w;
-            mean_d += w * dominance_of(model, {grid.nd.rep[i], grid.mn.rep[j], grid.tau.rep[g],
-                                               grid.radius.rep[b], preferred_speed_mps});
-          }
-    out[m] = mean_d / total;
-  }
+  return log_lik;
+}
+
+/// The posterior-mean dominance over the grid (prior mass times likelihood per cell).
+double posterior_mean_dominance(const regression::Model& model, const OracleGrid& grid,
+                                const std::vector<double>& log_lik, double preferred_speed_mps) {
+  const double top = *std::max_element(log_lik.begin(), log_lik.end());
+  double total = 0, mean_d = 0;
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < grid.nd.rep.size(); ++i)
+    for (std::size_t j = 0; j < grid.mn.rep.size(); ++j)
+      for (std::size_t g = 0; g < grid.tau.rep.size(); ++g)
+        for (std::size_t b = 0; b < grid.radius.rep.size(); ++b, ++c) {
+          const double w = grid.nd.mass[i] * grid.mn.mass[j] * grid.tau.mass[g] *
+                           grid.radius.mass[b] * std::exp(log_lik[c] - top);
+          total += w;
+          mean_d += w * dominance_of(model, {grid.nd.rep[i], grid.mn.rep[j], grid.tau.rep[g],
+                                             grid.radius.rep[b], preferred_speed_mps});
+        }
+  return mean_d / total;
+}
+
+}  // namespace
+
+std::vector<double> oracle_dominance(const regression::Model& model, const ExactCrowd& crowd,
+                                     std::size_t agent, std::array<double, 2> goal_xy,
+                                     double preferred_speed_mps,
+                                     std::span<const OracleObservations> observation_sets) {
+  check(crowd, agent, observation_sets);
+  if (observation_sets.empty()) return {};
+  const OracleGrid grid;
+  const sim::Vec2 goal{static_cast<float>(goal_xy[0]), static_cast<float>(goal_xy[1])};
+  const auto log_lik = grid_log_likelihoods(
+      grid, crowd, agent, goal, static_cast<float>(preferred_speed_mps), observation_sets);
+  std::vector<double> out;
+  for (const auto& cells : log_lik)
+    out.push_back(posterior_mean_dominance(model, grid, cells, preferred_speed_mps));
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include "pdm/common/csv.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
+#include "pdm/common/stats.h"
 #include "pdm/common/text.h"
 
 namespace pdm::identify {
@@ -171,75 +172,83 @@ std::optional<std::size_t> find_column(const CsvTable& table, const ImportOption
   return std::nullopt;
 }
 
+/// The CSV columns the rows are read from (frame or time; id, x, y).
+struct CsvColumns {
+  std::optional<std::size_t> frame, time, id, x, y;
+};
+
+CsvColumns find_csv_columns(const CsvTable& table, const ImportOptions& options,
+                            std::string_view source) {
+  CsvColumns c;
+  c.frame = find_column(table, options, "frame", {"frame", "frame_id"}, source);
+  c.time = find_column(table, options, "time", {"time", "t", "time_s"}, source);
+  c.id = find_column(table, options, "id", {"agent", "id", "ped", "ped_id", "pedestrian", "track"},
+                     source);
+  c.x = find_column(table, options, "x", {"x", "pos_x", "x_m"}, source);
+  c.y = find_column(table, options, "y", {"y", "pos_y", "y_m"}, source);
+  const std::string header_hint = " (columns: frame or time, agent/id, x, y)";
+  if (!c.frame && !c.time)
+    throw InputError(std::string(source), 1, "header",
+                     "expected a 'frame' or 'time' column" + header_hint);
+  if (!c.id)
+    throw InputError(std::string(source), 1, "header", "expected an id column" + header_hint);
+  if (!c.x || !c.y)
+    throw InputError(std::string(source), 1, "header",
+                     "expected 'x' and 'y' columns" + header_hint);
+  return c;
+}
+
+RawRow read_csv_row(const CsvTable& table, const CsvRecord& record, const CsvColumns& cols,
+                    std::string_view source) {
+  auto field = [&](std::size_t c) -> std::string_view {
+    if (c >= record.fields.size())
+      throw InputError(std::string(source), record.line, table.header[c],
+                       "missing (row has " + std::to_string(record.fields.size()) +
+                           " fields, header has " + std::to_string(table.header.size()) + ")");
+    return record.fields[c];
+  };
+  auto number = [&](std::size_t c) {
+    return number_field(field(c), source, record.line, table.header[c]);
+  };
+  RawRow row;
+  row.line = record.line;
+  if (cols.frame) {
+    row.frame = integer_field(field(*cols.frame), source, record.line, table.header[*cols.frame]);
+    check_frame(row.frame, source, record.line);
+  }
+  if (cols.time) {
+    row.time_s = number(*cols.time);
+    if (*row.time_s < 0)
+      throw InputError(std::string(source), record.line, table.header[*cols.time],
+                       "expected a time >= 0 s, got " + format_double(*row.time_s));
+  }
+  row.id = integer_field(field(*cols.id), source, record.line, table.header[*cols.id]);
+  row.x_m = number(*cols.x);
+  row.y_m = number(*cols.y);
+  return row;
+}
+
+/// Frames from the distinct times, in order (a CSV with a time column but no frame column).
+void number_frames_by_time(std::vector<RawRow>& rows) {
+  std::vector<double> times;
+  for (const auto& row : rows)
+    times.push_back(*row.time_s);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  for (auto& row : rows)
+    row.frame = std::lower_bound(times.begin(), times.end(), *row.time_s) - times.begin();
+}
+
 std::vector<RawRow> parse_csv_rows(std::string_view text, std::string_view source,
                                    const ImportOptions& options) {
   const CsvTable table = parse_csv_table(text, source);
-  const auto frame_col = find_column(table, options, "frame", {"frame", "frame_id"}, source);
-  const auto time_col = find_column(table, options, "time", {"time", "t", "time_s"}, source);
-  const auto id_col = find_column(table, options, "id",
-                                  {"agent", "id", "ped", "ped_id", "pedestrian", "track"}, source);
-  const auto x_col = find_column(table, options, "x", {"x", "pos_x", "x_m"}, source);
-  const auto y_col = find_column(table, options, "y", {"y", "pos_y", "y_m"}, source);
-  const std::string header_hint = " (columns: frame or time, agent/id, x, y)";
-  if (!frame_col && !time_col)
-    throw InputError(std::string(source), 1, "header",
-                     "expected a 'frame' or 'time' column" + header_hint);
-  if (!id_col)
-    throw InputError(std::string(source), 1, "header", "expected an id column" + header_hint);
-  if (!x_col || !y_col)
-    throw InputError(std::string(source), 1, "header",
-                     "expected 'x' and 'y' columns" + header_hint);
-
+  const CsvColumns cols = find_csv_columns(table, options, source);
   std::vector<RawRow> rows;
   rows.reserve(table.rows.size());
-  for (const auto& record : table.rows) {
-    auto field = [&](std::size_t c, std::string_view name) -> std::string_view {
-      if (c >= record.fields.size())
-        throw InputError(std::string(source), record.line, std::string(name),
-                         "missing (row has " + std::to_string(record.fields.size()) +
-                             " fields, header has " + std::to_string(table.header.size()) + ")");
-      return record.fields[c];
-    };
-    RawRow row;
-    row.line = record.line;
-    if (frame_col) {
-      row.frame = integer_field(field(*frame_col, table.header[*frame_col]), source, record.line,
-                                table.header[*frame_col]);
-      check_frame(row.frame, source, record.line);
-    }
-    if (time_col) {
-      row.time_s = number_field(field(*time_col, table.header[*time_col]), source, record.line,
-                                table.header[*time_col]);
-      if (*row.time_s < 0)
-        throw InputError(std::string(source), record.line, table.header[*time_col],
-                         "expected a time >= 0 s, got " + format_double(*row.time_s));
-    }
-    row.id = integer_field(field(*id_col, table.header[*id_col]), source, record.line,
-                           table.header[*id_col]);
-    row.x_m = number_field(field(*x_col, table.header[*x_col]), source, record.line,
-                           table.header[*x_col]);
-    row.y_m = number_field(field(*y_col, table.header[*y_col]), source, record.line,
-                           table.header[*y_col]);
-    rows.push_back(row);
-  }
-  if (!frame_col) {
-    // Frames from the distinct times, in order.
-    std::vector<double> times;
-    for (const auto& row : rows)
-      times.push_back(*row.time_s);
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end()), times.end());
-    for (auto& row : rows)
-      row.frame = std::lower_bound(times.begin(), times.end(), *row.time_s) - times.begin();
-  }
+  for (const auto& record : table.rows)
+    rows.push_back(read_csv_row(table, record, cols, source));
+  if (!cols.frame) number_frames_by_time(rows);
   return rows;
-}
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
 }
 
 double metres_per(LengthUnit unit) {
