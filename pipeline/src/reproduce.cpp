@@ -518,8 +518,8 @@ StageResult stage_navigation(Context& c) {
 
 StageResult stage_vehicle(Context& c) {
   navigation::PlannerSettings planner;
-  const std::vector<double> sweep{0.0, 0.25, 0.5, 0.75, 1.0};
-  const navigation::VehicleReport r = navigation::run_vehicle_report("", planner, sweep);
+  const navigation::VehicleReport r =
+      navigation::run_vehicle_report("", planner, navigation::default_safety_sweep());
   write_file_atomic(c.at("vehicle/sweep.csv"), navigation::crossing_results_csv(r.sweep));
   Json rows = Json::array();
   for (const auto& x : r.sweep)
