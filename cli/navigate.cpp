@@ -32,6 +32,7 @@ struct NavigateOptions {
   navigation::CrowdSettings settings;
   std::string update_every = format_double(navigation::CrowdSettings{}.update_every_s) + "s";
   std::string out_dir;
+  std::string estimator = "identify";
   double fov_deg =
       navigation::CrowdSettings{}.weighting.field_of_view_rad * 180.0 / std::numbers::pi;
 };
@@ -50,6 +51,11 @@ void add_run_options(CLI::App& cmd, NavigateOptions& o) {
       ->check(CLI::Range(0.01, 10.0));
   cmd.add_option("--window", o.settings.window_s, "observation window given to the estimator, s");
   cmd.add_option("--threads", o.settings.threads, "runs in parallel (results do not depend on it)");
+  cmd.add_option("--estimator", o.estimator,
+                 "how the robots perceive the pedestrians' dominance: identify (the runtime on "
+                 "the noisy tracks), prior (the prior mean for everyone), oracle (the brute-force "
+                 "posterior from the exact states, docs/identify.md)")
+      ->check(CLI::IsMember({"identify", "prior", "oracle"}));
 }
 
 // How d_des is formed and followed.
@@ -152,8 +158,9 @@ void register_navigate(CLI::App& app) {
   cmd->callback([opt] {
     opt->settings.update_every_s = parse_seconds(opt->update_every, "--update-every");
     opt->settings.weighting.field_of_view_rad = opt->fov_deg * std::numbers::pi / 180.0;
-    const auto summary = navigation::run_crowd(
-        opt->scenario, opt->settings, navigation::identify_estimator(opt->settings.noise_m));
+    const auto summary =
+        navigation::run_crowd(opt->scenario, opt->settings,
+                              navigation::named_estimator(opt->estimator, opt->settings.noise_m));
     print_summary(summary, opt->settings);
     print_complementarity(summary, opt->settings);
     if (!opt->out_dir.empty()) write_outputs(summary, opt->out_dir);

@@ -184,9 +184,14 @@ class CrowdRunner {
     const std::int64_t update_steps = every(s_.update_every_s);
     const std::int64_t max_steps = std::llround(sc_.duration_limit_s / dt_);
     window_.positions.assign(n_, {});
+    window_.noise_m = s_.noise_m;
+    truth_.step_s = dt_;
+    truth_.positions.assign(n_, {});
+    record_truth();
     std::int64_t all_arrived_step = -1;
     for (std::int64_t step = 1; step <= max_steps; ++step) {
       const bool all_done = step_and_measure(step);
+      record_truth();
       const double t = step * static_cast<double>(dt_);
       if (step % observe_steps == 0) observe(t);
       if (step % update_steps == 0 && window_.times_s.size() >= 3) estimate_and_replan(step, t);
@@ -331,7 +336,28 @@ class CrowdRunner {
     }
   }
 
+  // The exact positions after every simulator step, for oracle estimators.
+  void record_truth() {
+    for (std::size_t i = 0; i < n_; ++i)
+      truth_.positions[i].push_back({position(i).x, position(i).y});
+  }
+
+  // The agents' settings as they are now (robots re-plan theirs), for oracle estimators.
+  const SimulationTruth& current_truth() {
+    truth_.radius_m.resize(n_), truth_.pref_speed_mps.resize(n_), truth_.max_speed_mps.resize(n_);
+    truth_.goals.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      truth_.radius_m[i] = settings_[i].radius_m;
+      truth_.pref_speed_mps[i] = settings_[i].pref_speed_mps;
+      truth_.max_speed_mps[i] = settings_[i].max_speed_mps;
+      const sim::Vec2 g = sc_.agents[i].goal.value_or(sc_.agents[i].start);
+      truth_.goals[i] = {g.x, g.y};
+    }
+    return truth_;
+  }
+
   void estimate_and_replan(std::int64_t step, double t) {
+    window_.truth = &current_truth();
     const std::vector<double> est =
         estimator_(window_, stream_seed(seed_, kEstimatorStream, static_cast<std::uint64_t>(step)));
     if (est.size() != n_)
@@ -434,6 +460,7 @@ class CrowdRunner {
   std::vector<double> robot_d_;
   std::vector<RobotTally> tally_;
   ObservedWindow window_;
+  SimulationTruth truth_;
   CrowdRun run_;
 };
 

@@ -1,8 +1,11 @@
 // The robots' perception: the identification runtime (identify/) run on the noisy observation
 // window, fed frame by frame to a streaming Tracker, with the paper's PDM model.
 #include <algorithm>
+#include <string>
 
+#include "pdm/common/error.h"
 #include "pdm/identify/estimator.h"
+#include "pdm/identify/oracle.h"
 #include "pdm/identify/tracker.h"
 #include "pdm/navigation/crowd.h"
 #include "pdm/regression/model.h"
@@ -35,6 +38,80 @@ DominanceEstimator identify_estimator(double measurement_noise_m) {
         d[static_cast<std::size_t>(p.id)] = p.dominance;
     return d;
   };
+}
+
+namespace {
+
+identify::ExactCrowd exact_crowd(const SimulationTruth& truth) {
+  identify::ExactCrowd crowd;
+  crowd.step_s = truth.step_s;
+  crowd.positions = truth.positions;
+  crowd.radius_m = truth.radius_m;
+  return crowd;
+}
+
+identify::OracleObservations observations_of(const ObservedWindow& window, std::size_t agent) {
+  identify::OracleObservations seen;
+  seen.sigma_m = std::max(window.noise_m, 0.02);  // as identify_estimator's filter
+  const std::size_t n = std::min(window.times_s.size(), window.positions[agent].size());
+  seen.times_s.assign(window.times_s.begin(),
+                      window.times_s.begin() + static_cast<std::ptrdiff_t>(n));
+  seen.positions.assign(window.positions[agent].begin(),
+                        window.positions[agent].begin() + static_cast<std::ptrdiff_t>(n));
+  return seen;
+}
+
+}  // namespace
+
+DominanceEstimator oracle_estimator(regression::Model model) {
+  return [model](const ObservedWindow& window, std::uint64_t) {
+    if (!window.truth)
+      throw InputError(
+          "oracle estimator: the window carries no simulation truth (only "
+          "run_crowd's simulated runs have the exact states it needs)");
+    const SimulationTruth& truth = *window.truth;
+    identify::ExactCrowd crowd = exact_crowd(truth);
+    std::vector<double> d(window.positions.size(), 0.5);
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      crowd.max_speed_mps = truth.max_speed_mps[i];
+      const identify::OracleObservations seen[] = {observations_of(window, i)};
+      d[i] = std::clamp(
+          identify::oracle_dominance(model, crowd, i, truth.goals[i], truth.pref_speed_mps[i], seen)
+              .front(),
+          0.0, 1.0);
+    }
+    return d;
+  };
+}
+
+DominanceEstimator prior_estimator(const regression::Model& model) {
+  // The prior's mean dominance by the midpoint rule on 8 points per parameter over the box.
+  const identify::ParameterPrior prior = identify::EstimatorSettings{}.prior;
+  constexpr int kPoints = 8;
+  double sum = 0;
+  std::size_t count = 0;
+  MotionParameters p{};
+  for (int a = 0; a < kPoints; ++a)
+    for (int b = 0; b < kPoints; ++b)
+      for (int c = 0; c < kPoints; ++c)
+        for (int e = 0; e < kPoints; ++e)
+          for (int g = 0; g < kPoints; ++g, ++count) {
+            const int index[] = {a, b, c, e, g};
+            for (std::size_t k = 0; k < p.size(); ++k)
+              p[k] = prior.min[k] + (prior.max[k] - prior.min[k]) * (index[k] + 0.5) / kPoints;
+            sum += identify::dominance_of(model, p);
+          }
+  const double mean = sum / static_cast<double>(count);
+  return [mean](const ObservedWindow& window, std::uint64_t) {
+    return std::vector<double>(window.positions.size(), mean);
+  };
+}
+
+DominanceEstimator named_estimator(const std::string& name, double measurement_noise_m) {
+  if (name == "identify") return identify_estimator(measurement_noise_m);
+  if (name == "prior") return prior_estimator();
+  if (name == "oracle") return oracle_estimator();
+  throw InputError("estimator: expected identify, prior or oracle, got \"" + name + "\"");
 }
 
 }  // namespace pdm::navigation

@@ -15,10 +15,23 @@
 
 namespace pdm::navigation {
 
+/// What only the simulation knows: every agent's exact position at each simulator step since
+/// the start of the run (step 0 = time 0), and its radius, goal, preferred and maximum speed at
+/// the time of the estimate. `run_crowd` hands it to the estimator beside the observed window;
+/// estimators of observed data ignore it, `oracle_estimator` reads it.
+struct SimulationTruth {
+  double step_s = 0.1;
+  std::vector<std::vector<std::array<double, 2>>> positions;  ///< [agent][simulator step]
+  std::vector<double> radius_m, pref_speed_mps, max_speed_mps;
+  std::vector<std::array<double, 2>> goals;  ///< the agent's own goal (a robot's: its plan's end)
+};
+
 /// Observed tracks of the pedestrians up to now: per pedestrian index, positions at `times_s`.
 struct ObservedWindow {
   std::vector<double> times_s;
   std::vector<std::vector<std::array<double, 2>>> positions;  ///< [pedestrian][observation]
+  double noise_m = 0.0;                    ///< sigma of the tracking noise on `positions`
+  const SimulationTruth* truth = nullptr;  ///< set by run_crowd (simulated runs only)
 };
 /// Estimates every pedestrian's dominance in [0, 1] from the window (one value per pedestrian).
 using DominanceEstimator =
@@ -140,6 +153,21 @@ struct CrowdSummary {
 /// noisy window, with the paper's model and its default settings except the measurement noise
 /// (sigma, m); deterministic for a seed.
 DominanceEstimator identify_estimator(double measurement_noise_m = 0.05);
+
+/// The yardstick "as good as these data allow" (docs/identify.md, Validation): per agent,
+/// identify::oracle_dominance over the window, i.e. the brute-force posterior-mean dominance
+/// given the exact states of everyone, the true radii, the agent's goal and preferred speed, from
+/// the window's noisy observations of the agent. Needs the window's `truth` (an InputError
+/// without it). Like the identification runtime, its ORCA roll-outs do not see walls.
+DominanceEstimator oracle_estimator(regression::Model model = regression::paper_model());
+
+/// Every pedestrian gets the mean dominance of the identification runtime's prior (the study
+/// box): the robots' complementarity without perception.
+DominanceEstimator prior_estimator(const regression::Model& model = regression::paper_model());
+
+/// The estimators by name, as `pdm navigate --estimator` takes them: "identify"
+/// (identify_estimator(measurement_noise_m)), "prior", "oracle"; anything else is an InputError.
+DominanceEstimator named_estimator(const std::string& name, double measurement_noise_m);
 
 /// Runs `settings.seeds` seeded runs of the scenario. Throws pdm::InputError on a bad scenario
 /// or settings (file, field and what was expected).
