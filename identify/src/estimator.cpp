@@ -8,6 +8,7 @@
 
 #include "filter.h"
 #include "pdm/common/error.h"
+#include "pdm/common/stats.h"
 #include "pdm/sim/orca.h"
 
 namespace pdm::identify {
@@ -721,12 +722,6 @@ double cell_quantile(const GridAxis& axis, const std::vector<double>& mass, doub
 
 // One-sided 95 % quantile of Student's t with `dof` degrees of freedom (Cornish-Fisher
 // expansion around the normal quantile; within 0.2 % for dof >= 3).
-double student_t95(std::size_t dof) {
-  const double z = 1.6448536269514722, n = static_cast<double>(std::max<std::size_t>(dof, 3));
-  const double z3 = z * z * z, z5 = z3 * z * z;
-  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n);
-}
-
 // Radical inverse in base b: a low-discrepancy point in [0, 1) for sample index i.
 double radical_inverse(std::size_t i, std::size_t b) {
   double inv = 1.0 / static_cast<double>(b), f = inv, r = 0;
@@ -773,7 +768,7 @@ void FilterEngine::summarise_parameters(const Filter& f, const SpeedMoments& spe
       pe.mean = speed_mean;
       pe.sd = std::sqrt(speed_var);
       // Student-t quantile with mk - 1 degrees of freedom: the sd is an ensemble estimate.
-      const double t95 = student_t95(mk_ - 1);
+      const double t95 = student_t_quantile(0.95, static_cast<double>(mk_ - 1));
       pe.low = std::max(s_.support.min[kPreferredSpeed], speed_mean - t95 * pe.sd);
       pe.high = std::min(s_.support.max[kPreferredSpeed], speed_mean + t95 * pe.sd);
     }
