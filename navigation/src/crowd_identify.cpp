@@ -63,7 +63,7 @@ identify::OracleObservations observations_of(const ObservedWindow& window, std::
 
 }  // namespace
 
-DominanceEstimator oracle_estimator(regression::Model model) {
+DominanceEstimator oracle_estimator(const regression::Model& model) {
   return [model](const ObservedWindow& window, std::uint64_t) {
     if (!window.truth)
       throw InputError(

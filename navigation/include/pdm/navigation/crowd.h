@@ -159,7 +159,7 @@ DominanceEstimator identify_estimator(double measurement_noise_m = 0.05);
 /// given the exact states of everyone, the true radii, the agent's goal and preferred speed, from
 /// the window's noisy observations of the agent. Needs the window's `truth` (an InputError
 /// without it). Like the identification runtime, its ORCA roll-outs do not see walls.
-DominanceEstimator oracle_estimator(regression::Model model = regression::paper_model());
+DominanceEstimator oracle_estimator(const regression::Model& model = regression::paper_model());
 
 /// Every pedestrian gets the mean dominance of the identification runtime's prior (the study
 /// box): the robots' complementarity without perception.
