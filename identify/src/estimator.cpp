@@ -28,6 +28,9 @@ void validate(const EstimatorSettings& settings) {
     throw InputError("measurement noise: expected a value > 0 m");
   if (!(settings.window_s > 0)) throw InputError("window: expected a value > 0 s");
   if (!(settings.model_step_s > 0)) throw InputError("model step: expected a value > 0 s");
+  if (!(settings.held_back_threshold_mps >= 0))
+    throw InputError("held-back threshold: expected a speed >= 0 m/s");
+  if (!(settings.held_spread_s >= 0)) throw InputError("held spread: expected a time >= 0 s");
   if (settings.threads < 1) throw InputError("threads: expected at least 1");
   if (!(settings.mode_change_s > 0)) throw InputError("mode change: expected a time > 0 s");
   if (!(settings.stop_lookback_s >= 0)) throw InputError("stop look-back: expected a time >= 0 s");
@@ -272,7 +275,8 @@ bool FilterEngine::predict_grid(Filter& f, sim::Vec2 position, sim::Vec2 velocit
   // are predicted once each for every (horizon, radius); every cell maps onto one of them.
   map_cells_to_neighbour_sets(f);
   const bool interacted = predict_neighbour_sets(f, position, velocity, pref, dt_s);
-  f.p_interacting = interaction_probability(f);
+  f.p_interacting = interaction_probability(f, kInteracts);
+  f.p_held_back = interaction_probability(f, kHeldBack);
   return interacted;
 }
 
@@ -327,14 +331,17 @@ bool FilterEngine::predict_neighbour_sets(Filter& f, sim::Vec2 position, sim::Ve
         const sim::Vec2 q =
             integrate(f, s, position, velocity, pref, dt_s, f.set_sizes[k], &v, &moved, &deviation);
         f.step_qx[slot] = q.x, f.step_qy[slot] = q.y;
-        f.deviates[slot] = deviation > s_.interaction_threshold_mps;
+        f.deviates[slot] =
+            static_cast<unsigned char>((deviation > s_.interaction_threshold_mps ? kInteracts : 0) |
+                                       (deviation > s_.held_back_threshold_mps ? kHeldBack : 0));
         interacted = interacted || moved;
       }
   return interacted;
 }
 
-double FilterEngine::interaction_probability(const Filter& f) const {
-  // Posterior probability (before this step's update) that neighbours change the velocity.
+double FilterEngine::interaction_probability(const Filter& f, unsigned char deviation) const {
+  // Posterior probability (before this step's update) that neighbours change the velocity by
+  // more than the threshold the `deviation` bit stands for.
   const auto& ax = grid_.axes;
   const std::size_t per_set = ax[2].size() * ax[3].size();
   double p = 0;
@@ -343,7 +350,7 @@ double FilterEngine::interaction_probability(const Filter& f) const {
     for (std::size_t j = 0; j < ax[1].size(); ++j) {
       const std::size_t base = f.set_of_cell[i * ax[1].size() + j] * per_set;
       for (std::size_t ab = 0; ab < per_set; ++ab, ++c)
-        if (f.deviates[base + ab]) p += f.post[c];
+        if (f.deviates[base + ab] & deviation) p += f.post[c];
     }
   return p;
 }
@@ -539,8 +546,9 @@ void FilterEngine::predict_and_update(Filter& f, const Sighting& seen) const {
   if (interacted) ++f.informative[kHorizon], ++f.informative[kRadius];
   update_grid(f, interacted ? &seen : nullptr, dt, var);
   // Held back by neighbours, the walking velocity says little about the preferred one: the
-  // speed and direction learn from the step only as far as free walking is probable.
-  update_kinematics(f, seen, 1.0 - f.p_interacting);
+  // speed and direction learn from the step only as far as walking near the preferred velocity
+  // is probable.
+  update_kinematics(f, seen, 1.0 - f.p_held_back);
   ++f.informative[kPreferredSpeed];
   f.standing = false;
   remember_speed(f, seen.time_s);
@@ -668,8 +676,12 @@ void FilterEngine::update_kinematics(Filter& f, const Sighting& seen,
 
 void FilterEngine::relax_speed(Filter& f, double dt_s) const {
   // Relaxation of the speed spread toward the prior's, mean kept (RTPS-style): information older
-  // than about window_s fades, and the small ensemble cannot collapse.
-  const double lambda = 1.0 - std::exp(-dt_s / s_.window_s);
+  // than about window_s fades, and the small ensemble cannot collapse. While neighbours probably
+  // change the walker's velocity it relaxes faster (held_spread_s): the walk then does not show
+  // the preferred speed, and the interval stays wide until free walking is seen.
+  double rate = 1.0 / s_.window_s;
+  if (s_.held_spread_s > 0 && !f.standing) rate += f.p_interacting / s_.held_spread_s;
+  const double lambda = 1.0 - std::exp(-dt_s * rate);
   const double n = static_cast<double>(mk_);
   double mean = 0, var = 0;
   for (std::size_t i = 0; i < mk_; ++i)

@@ -36,6 +36,10 @@ struct Snapshot {
 /// No snapshot entry (a pedestrian who was not observed at the previous kept frame).
 inline constexpr std::uint32_t kNoEntry = 0xFFFFFFFFu;
 
+/// Bits of Filter::deviates: a cell's prediction deviates from free walking by more than
+/// interaction_threshold_mps (kInteracts) / held_back_threshold_mps (kHeldBack).
+inline constexpr unsigned char kInteracts = 1, kHeldBack = 2;
+
 struct Filter {
   std::int64_t id = 0;
   bool state_ready = false;  // velocity and direction set (after the second observation)
@@ -49,6 +53,7 @@ struct Filter {
   double grid_dominance_mean = 0;  // moments of sum_k c_k P_k over the grid posterior
   double grid_dominance_var = 0;
   double p_interacting = 0;  // posterior probability that neighbours change the velocity now
+  double p_held_back = 0;    // ... by more than held_back_threshold_mps
   SplitMix64 rng{0};         // the pedestrian's own stream (pedestrian_seed)
   std::array<int, kP> informative{};
   std::uint64_t orca_evaluations = 0;
@@ -69,7 +74,8 @@ struct Filter {
   std::vector<double> prev;  // members' positions before the prediction (2 each)
   std::vector<double> dz;
   std::vector<double> step_qx, step_qy;  // predicted position per (set, horizon, radius)
-  std::vector<unsigned char> deviates;   // per (neighbour set, horizon, radius)
+  std::vector<unsigned char>
+      deviates;  // per (neighbour set, horizon, radius): kInteracts | kHeldBack
   std::vector<std::size_t> set_sizes;    // distinct neighbour-set sizes of this step
   std::vector<std::size_t> set_of_cell;  // per (distance cell, max-neighbour cell)
 };
@@ -147,7 +153,7 @@ class FilterEngine {
   void map_cells_to_neighbour_sets(Filter& f) const;
   bool predict_neighbour_sets(Filter& f, sim::Vec2 position, sim::Vec2 velocity, sim::Vec2 pref,
                               double dt_s) const;
-  double interaction_probability(const Filter& f) const;
+  double interaction_probability(const Filter& f, unsigned char deviation) const;
   void update_grid(Filter& f, const Sighting* seen, double dt_s, double pred_var) const;
   // Advances the ORCA model over dt_s from (position, velocity); returns the end position.
   sim::Vec2 integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2 position,

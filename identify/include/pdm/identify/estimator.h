@@ -71,8 +71,17 @@ struct EstimatorSettings {
   double window_s = 20.0;             ///< evidence memory (forgetting time constant)
   double model_error_m = 0.2;  ///< scale of the ORCA-vs-walker prediction error per 0.4 s step
   double interaction_threshold_mps = 0.1;  ///< ORCA deviation that counts as "interacting"
-  float max_speed_mps = 2.5F;              ///< ORCA speed cap (a scenario setting, not estimated)
-  double model_step_s = 0.4;               ///< longest ORCA step; longer intervals are sub-stepped
+  /// The preferred speed and direction learn from a step as far as the walker is probably not
+  /// held back by more than this: the posterior probability of an ORCA deviation above it
+  /// scales the Kalman gain down (m/s; a smaller deviation is within the model error).
+  double held_back_threshold_mps = 0.75;
+  /// While neighbours probably change the walker's velocity (p_interacting, at
+  /// interaction_threshold_mps), the preferred-speed spread relaxes toward the prior's with
+  /// this time constant besides window_s: the speed interval stays wide until free walking is
+  /// seen (s; 0 = only window_s).
+  double held_spread_s = 4.0;
+  float max_speed_mps = 2.5F;     ///< ORCA speed cap (a scenario setting, not estimated)
+  double model_step_s = 0.4;      ///< longest ORCA step; longer intervals are sub-stepped
   double identified_ratio = 0.7;  ///< posterior/prior sd below this (with evidence) = identified
   int min_informative_steps = 3;  ///< steps with evidence needed before "identified"
   std::uint64_t seed = 1;         ///< per pedestrian stream = hash(seed, id)
