@@ -267,9 +267,9 @@ void print(const char* name, double noise_m, const Tally& t) {
 
 // The acceptance levels of the calibrated-posterior goal. The levels every family reaches are
 // asserted always; the others (dominance MAE 0.02 below the prior's at 0.05 m, share within 0.1
-// >= 0.8 x the oracle's, speed within 0.1 m/s for >= 90 % of free walkers, speed coverage) are
-// printed with their status and asserted with PDM_IDENTIFY_STRICT=1 in the environment
-// (docs/identify.md lists which families miss which level).
+// >= 0.8 x the oracle's at 0.05 m, speed coverage in entering/leaving) are printed with their
+// status and asserted with PDM_IDENTIFY_STRICT=1 in the environment (docs/identify.md lists
+// which families miss which level).
 void check_family(SceneFamily family, const char* name) {
   const bool strict = std::getenv("PDM_IDENTIFY_STRICT") != nullptr;
   const auto both = pooled(family);
@@ -286,10 +286,20 @@ void check_family(SceneFamily family, const char* name) {
     EXPECT_LE(mae, prior + 0.01) << name;
     const double free_share = t.free_walkers ? t.free_speed_within / t.free_walkers : 1.0;
     const double speed_cover = per_agent(t, 4, t.covered[4]);
+    // Always, too: free walkers' preferred speed at 0.05 m, and honest speed intervals except in
+    // entering/leaving, whose walkers are held back by people outside the view, whom the
+    // estimator never sees.
+    if (noise_m < 0.1) {
+      EXPECT_GE(free_share, 0.9) << name;
+    }
+    if (family != SceneFamily::entering_leaving) {
+      EXPECT_GE(speed_cover, 0.85) << name;
+      EXPECT_LE(speed_cover, 0.95) << name;
+    }
     const bool levels[] = {
         noise_m < 0.1 ? mae <= prior - 0.02 : mae <= prior,
         speed_cover >= 0.85 && speed_cover <= 0.95,
-        free_share >= 0.9,
+        noise_m > 0.1 || free_share >= 0.9,
         t.identified == 0 || t.identified_covered / t.identified >= 0.85,
         noise_m > 0.1 || t.estimator_within_on_oracle >= 0.8 * t.oracle_within,
     };
