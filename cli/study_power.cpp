@@ -10,6 +10,7 @@
 #include "options.h"
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
+#include "pdm/regression/fit.h"
 #include "verbs.h"
 
 namespace pdm::cli {
@@ -75,7 +76,7 @@ void parse_power_args(PowerArgs& a) {
   o.intercept = form == regression::FitForm::intercept;
   o.threads =
       a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const auto keys = pipeline::power_target_keys(o.intercept);
+  const auto keys = regression::coefficient_keys(o.intercept);
   for (const auto& t : a.targets)
     a.job.targets.push_back(parse_target(t, keys));
   a.job.progress = !a.quiet;

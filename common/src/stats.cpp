@@ -52,6 +52,19 @@ double student_t_quantile(double p, double dof) {
   return bm::quantile(bm::students_t_distribution<double, Policy>(dof), p);
 }
 
+MeanVariance mean_and_variance(const std::vector<double>& values) {
+  const auto n = static_cast<double>(values.size());
+  MeanVariance out;
+  for (double v : values)
+    out.mean += v;
+  out.mean /= n;
+  double squares = 0;
+  for (double v : values)
+    squares += (v - out.mean) * (v - out.mean);
+  out.variance = squares / (n - 1);
+  return out;
+}
+
 double median(std::vector<double> values) {
   if (values.empty()) return kNan;
   const std::size_t n = values.size();

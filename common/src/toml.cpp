@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "pdm/common/enum_names.h"
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
 
@@ -197,28 +198,18 @@ std::string NumberRange::text() const {
 }
 
 std::string toml_type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    default:
-      return "nothing";
-  }
+  using enum toml::node_type;
+  static constexpr EnumNames<toml::node_type, 10> kNames{{{{none, "nothing"},
+                                                           {table, "a table"},
+                                                           {array, "an array"},
+                                                           {string, "a string"},
+                                                           {integer, "an integer"},
+                                                           {floating_point, "a float"},
+                                                           {boolean, "a boolean"},
+                                                           {date, "a date"},
+                                                           {time, "a time"},
+                                                           {date_time, "a date-time"}}}};
+  return std::string(kNames.name(node.type()));
 }
 
 std::string describe_toml(const toml::node& node) {

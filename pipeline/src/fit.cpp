@@ -11,6 +11,7 @@
 #include "pdm/common/files.h"
 #include "pdm/common/progress.h"
 #include "pdm/common/sha256.h"
+#include "pdm/common/stats.h"
 #include "pdm/common/text.h"
 #include "pdm/common/version.h"
 #include "pdm/report/report.h"
@@ -46,13 +47,7 @@ std::optional<double> mean_label_noise_variance(const Dataset& data,
     auto it = by_video.find(row.video);
     if (it == by_video.end() || it->second.size() < 2) continue;
     const auto& v = it->second;
-    double mean = 0, ss = 0;
-    for (double d : v)
-      mean += d;
-    mean /= static_cast<double>(v.size());
-    for (double d : v)
-      ss += (d - mean) * (d - mean);
-    total += ss / static_cast<double>(v.size() - 1) / static_cast<double>(v.size());
+    total += mean_and_variance(v).variance / static_cast<double>(v.size());
     ++videos;
   }
   if (videos == 0) return std::nullopt;

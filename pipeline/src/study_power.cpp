@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "pdm/common/files.h"
-#include "pdm/common/motion_parameters.h"
 #include "pdm/common/progress.h"
 #include "pdm/common/text.h"
 #include "pdm/common/version.h"
@@ -124,14 +123,6 @@ regression::PowerResult simulate(const StudyPowerJob& job) {
 }
 
 }  // namespace
-
-std::vector<std::string> power_target_keys(bool intercept) {
-  std::vector<std::string> keys;
-  if (intercept) keys.emplace_back("intercept");
-  for (const auto& info : kMotionParameters)
-    keys.emplace_back(info.key);
-  return keys;
-}
 
 StudyPowerSummary run_study_power(const StudyPowerJob& job) {
   ensure_writable_directory(job.out);

@@ -4,9 +4,10 @@
 #include <cmath>
 #include <map>
 
-#include "enum_names.h"
+#include "pdm/common/enum_names.h"
 #include "pdm/common/error.h"
 #include "pdm/common/random.h"
+#include "pdm/common/stats.h"
 #include "pdm/common/text.h"
 #include "solver.h"
 
@@ -54,6 +55,16 @@ Eigen::RowVectorXd design_row(const MotionParameters& p, bool intercept) {
   return row;
 }
 
+std::array<double, 5> motion_estimates(const std::vector<Coefficient>& coefficients) {
+  std::array<double, 5> d{};
+  const size_t offset = coefficients.size() - d.size();
+  for (size_t k = 0; k < d.size(); ++k)
+    d[k] = coefficients[offset + k].estimate;
+  return d;
+}
+
+}  // namespace detail
+
 std::vector<std::string> coefficient_keys(bool intercept) {
   std::vector<std::string> keys;
   if (intercept) keys.emplace_back("intercept");
@@ -62,13 +73,11 @@ std::vector<std::string> coefficient_keys(bool intercept) {
   return keys;
 }
 
-}  // namespace detail
-
 namespace {
 
-constexpr detail::EnumNames<FitForm, 3> kFormNames{{{{FitForm::no_intercept, "no_intercept"},
-                                                     {FitForm::intercept, "intercept"},
-                                                     {FitForm::ridge, "ridge"}}}};
+constexpr EnumNames<FitForm, 3> kFormNames{{{{FitForm::no_intercept, "no_intercept"},
+                                             {FitForm::intercept, "intercept"},
+                                             {FitForm::ridge, "ridge"}}}};
 
 }  // namespace
 
@@ -77,16 +86,11 @@ std::string_view form_name(FitForm form) {
 }
 
 FitForm parse_form(std::string_view text) {
-  if (const auto form = kFormNames.parse(text)) return *form;
-  throw InputError("form: expected " + kFormNames.choices() + ", got '" + std::string(text) + "'");
+  return kFormNames.parse_or_throw(text, "form");
 }
 
 std::array<double, 5> FitResult::motion_coefficients() const {
-  std::array<double, 5> d{};
-  const size_t offset = coefficients.size() - 5;
-  for (size_t k = 0; k < 5; ++k)
-    d[k] = coefficients[offset + k].estimate;
-  return d;
+  return detail::motion_estimates(coefficients);
 }
 
 double FitResult::intercept() const {
@@ -103,7 +107,7 @@ double ridge_lambda(const FitOptions& o) {
 }
 
 std::vector<std::string> coefficient_keys(FitForm form) {
-  return detail::coefficient_keys(has_intercept(form));
+  return regression::coefficient_keys(has_intercept(form));
 }
 
 Eigen::RowVectorXd design_row(const MotionParameters& p, FitForm form) {
@@ -188,20 +192,24 @@ BootstrapResult summarise(BootstrapMethod method, const std::vector<std::string>
   if (r.used < 2) throw RuntimeError("bootstrap: fewer than 2 replicates could be fitted");
   const double alpha = 1.0 - confidence;
   for (auto& column : draws) {
-    double mean = 0;
-    for (double v : column)
-      mean += v;
-    mean /= static_cast<double>(column.size());
-    double ss = 0;
-    for (double v : column)
-      ss += (v - mean) * (v - mean);
+    const auto [mean, variance] = mean_and_variance(column);
     std::sort(column.begin(), column.end());
     r.mean.push_back(mean);
-    r.sd.push_back(std::sqrt(ss / static_cast<double>(column.size() - 1)));
+    r.sd.push_back(std::sqrt(variance));
     r.ci_low.push_back(quantile_sorted(column, alpha / 2.0));
     r.ci_high.push_back(quantile_sorted(column, 1.0 - alpha / 2.0));
   }
   return r;
+}
+
+/// Refits one resampled design and appends its coefficients to `draws` (column j gets beta_j);
+/// a rank-deficient resample adds nothing.
+void append_replicate(const MatrixXd& xb, const VectorXd& yb, double lambda,
+                      std::vector<std::vector<double>>& draws) {
+  const auto s = detail::solve_least_squares(xb, yb, lambda, false);
+  if (!s) return;
+  for (Eigen::Index j = 0; j < xb.cols(); ++j)
+    draws[static_cast<size_t>(j)].push_back(s->beta(j));
 }
 
 void validate_boot(const BootstrapOptions& b) {
@@ -316,10 +324,7 @@ BootstrapResult bootstrap_videos(const Dataset& data, const FitOptions& options,
       xb.row(i) = x.row(j);
       yb(i) = y(j);
     }
-    auto s = detail::solve_least_squares(xb, yb, lambda, false);
-    if (!s) continue;
-    for (Eigen::Index j = 0; j < x.cols(); ++j)
-      draws[static_cast<size_t>(j)].push_back(s->beta(j));
+    append_replicate(xb, yb, lambda, draws);
   }
   return summarise(BootstrapMethod::videos, coefficient_keys(options.form), std::move(draws),
                    boot.replicates, boot.confidence);
@@ -377,10 +382,7 @@ BootstrapResult bootstrap_raters(const Dataset& data, std::span<const Rating> ra
       xb.row(k) = x.row(i);
       yb(k) = dominance_label(mean(0), mean(1), mean(2), mean(3));
     }
-    auto s = detail::solve_least_squares(xb, yb, lambda, false);
-    if (!s) continue;
-    for (Eigen::Index j = 0; j < x.cols(); ++j)
-      draws[static_cast<size_t>(j)].push_back(s->beta(j));
+    append_replicate(xb, yb, lambda, draws);
   }
   return summarise(BootstrapMethod::raters, coefficient_keys(options.form), std::move(draws),
                    boot.replicates, boot.confidence);

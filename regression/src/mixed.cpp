@@ -74,11 +74,7 @@ RaterData without_video(const RaterData& data, int video) {
 }
 
 std::array<double, 5> MixedFit::motion_coefficients() const {
-  std::array<double, 5> d{};
-  const size_t offset = coefficients.size() - 5;
-  for (size_t k = 0; k < 5; ++k)
-    d[k] = coefficients[offset + k].estimate;
-  return d;
+  return detail::motion_estimates(coefficients);
 }
 
 double MixedFit::intercept_value() const {

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "enum_names.h"
+#include "pdm/common/enum_names.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
@@ -47,7 +47,7 @@ double Model::predict(const MotionParameters& p, std::string_view scenario) cons
 
 namespace {
 
-constexpr detail::EnumNames<ModelKind, 3> kModelKindNames{
+constexpr EnumNames<ModelKind, 3> kModelKindNames{
     {{{ModelKind::ols, "ols"}, {ModelKind::mixed, "mixed"}, {ModelKind::ordinal, "ordinal"}}}};
 
 }  // namespace
@@ -57,9 +57,7 @@ std::string_view model_kind_name(ModelKind kind) {
 }
 
 ModelKind parse_model_kind(std::string_view text) {
-  if (const auto kind = kModelKindNames.parse(text)) return *kind;
-  throw InputError("--model: expected " + kModelKindNames.choices() + ", got '" +
-                   std::string(text) + "'");
+  return kModelKindNames.parse_or_throw(text, "--model");
 }
 
 std::string model_form_text(const Model& m) {

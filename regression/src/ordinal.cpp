@@ -22,10 +22,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 std::array<double, 5> OrdinalFit::motion_coefficients() const {
-  std::array<double, 5> d{};
-  for (size_t k = 0; k < 5; ++k)
-    d[k] = coefficients[k].estimate;
-  return d;
+  return detail::motion_estimates(coefficients);
 }
 
 std::array<double, 4> OrdinalFit::threshold_values() const {
@@ -303,7 +300,7 @@ OrdinalFit fit_ordinal_from(const RaterData& data, const OrdinalOptions& options
   f.raters = static_cast<int>(data.raters.size());
   f.videos = static_cast<int>(data.videos.rows.size());
   const double z = normal_quantile(0.5 + options.confidence / 2.0);
-  const auto keys = detail::coefficient_keys(false);
+  const auto keys = coefficient_keys(false);
   for (int k = 0; k < 5; ++k)
     f.coefficients.push_back(
         wald(keys[static_cast<size_t>(k)], p.beta(k), std::sqrt(cov(4 + k, 4 + k)), z));

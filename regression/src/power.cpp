@@ -7,6 +7,7 @@
 
 #include "pdm/common/error.h"
 #include "pdm/common/random.h"
+#include "pdm/common/stats.h"
 #include "pdm/regression/fit.h"
 #include "pdm/regression/mixed.h"
 #include "solver.h"
@@ -88,14 +89,9 @@ void validate(const PowerOptions& o) {
 }
 
 void mean_sd(const std::vector<double>& v, double& mean, double& sd) {
-  mean = 0;
-  for (double x : v)
-    mean += x;
-  mean /= static_cast<double>(v.size());
-  double ss = 0;
-  for (double x : v)
-    ss += (x - mean) * (x - mean);
-  sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  const auto [m, variance] = mean_and_variance(v);
+  mean = m;
+  sd = std::sqrt(variance);
 }
 
 /// Least squares of the squared mean widths on (1, 1 / participants).
@@ -196,7 +192,7 @@ PowerResult study_power(const PowerOptions& o, const std::function<void()>& on_s
   const std::vector<Job> jobs = plan_jobs(o);
   const std::vector<StudyOutcome> outcomes = run_jobs(o, jobs, on_study);
   PowerResult r;
-  r.keys = detail::coefficient_keys(o.intercept);
+  r.keys = coefficient_keys(o.intercept);
   for (size_t first = 0; first < jobs.size(); first += static_cast<size_t>(o.studies)) {
     PowerCell cell = summarise_cell(outcomes, first, o.studies, r.keys.size());
     cell.participants = jobs[first].participants;

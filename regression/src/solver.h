@@ -1,9 +1,12 @@
 #pragma once
 // The least-squares core shared by the fit, LOOCV refits and bootstrap replicates.
 #include <Eigen/Dense>
+#include <array>
 #include <optional>
+#include <vector>
 
 #include "pdm/regression/dataset.h"
+#include "pdm/regression/fit.h"
 
 namespace pdm::regression::detail {
 
@@ -23,7 +26,8 @@ std::optional<Solution> solve_least_squares(const Eigen::MatrixXd& x, const Eige
 /// table (docs/study-design.md).
 Eigen::RowVectorXd design_row(const MotionParameters& p, bool intercept);
 
-/// The coefficient names in design-row order ("intercept" first when present).
-std::vector<std::string> coefficient_keys(bool intercept);
+/// The five motion estimates of `coefficients`, which hold them last in the paper's parameter
+/// order (after the intercept or nothing).
+std::array<double, 5> motion_estimates(const std::vector<Coefficient>& coefficients);
 
 }  // namespace pdm::regression::detail

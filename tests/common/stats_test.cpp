@@ -70,6 +70,20 @@ TEST(Stats, IncompleteBetaUsesYNearOne) {
   EXPECT_TRUE(std::isnan(pdm::regularized_incomplete_beta(-1, 2, 0.5, 0.5)));
 }
 
+TEST(Stats, MeanAndSampleVarianceMatchHandValues) {
+  // 2, 4, 4, 4, 5, 5, 7, 9: mean 5, squared deviations sum to 32, so 32 / 7 with n - 1.
+  const auto mv = pdm::mean_and_variance({2, 4, 4, 4, 5, 5, 7, 9});
+  EXPECT_EQ(mv.mean, 5.0);
+  EXPECT_DOUBLE_EQ(mv.variance, 32.0 / 7.0);
+  const auto pair = pdm::mean_and_variance({-1.5, 1.5});
+  EXPECT_EQ(pair.mean, 0.0);
+  EXPECT_EQ(pair.variance, 4.5);
+  const auto one = pdm::mean_and_variance({3.0});
+  EXPECT_EQ(one.mean, 3.0);
+  EXPECT_TRUE(std::isnan(one.variance));
+  EXPECT_TRUE(std::isnan(pdm::mean_and_variance({}).mean));
+}
+
 TEST(Stats, MedianOfOddAndEvenCounts) {
   EXPECT_EQ(pdm::median({3.0, 1.0, 2.0}), 2.0);
   EXPECT_EQ(pdm::median({4.0, 1.0, 3.0, 2.0}), 2.5);

@@ -1,6 +1,7 @@
 #pragma once
 // Numeric helpers shared by the libraries: Student's t (study labels, regression confidence
-// intervals) and the incomplete beta behind it, from Boost.Math; medians and sample quantiles.
+// intervals) and the incomplete beta behind it, from Boost.Math; means, variances, medians and
+// sample quantiles.
 #include <vector>
 
 namespace pdm {
@@ -17,6 +18,15 @@ double student_t_cdf(double t, double dof);
 /// The p-quantile of Student's t with `dof` > 0 degrees of freedom (Boost.Math's inverse);
 /// NaN unless 0 < p < 1 and dof > 0.
 double student_t_quantile(double p, double dof);
+
+struct MeanVariance {
+  double mean = 0;
+  double variance = 0;  ///< sample variance: sum of squared deviations / (n - 1)
+};
+
+/// The mean (values summed in order, divided by n) and the sample variance of `values`; NaN mean
+/// for no values, NaN variance for fewer than two.
+MeanVariance mean_and_variance(const std::vector<double>& values);
 
 /// The median: the middle value, or the mean of the two middle values of an even count; NaN for
 /// no values. Values must not be NaN (as for quantile).

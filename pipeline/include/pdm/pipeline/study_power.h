@@ -30,10 +30,6 @@ struct StudyPowerSummary {
   std::vector<std::filesystem::path> report_files;
 };
 
-/// The coefficient keys a target may name: intercept (with an intercept) and the five motion
-/// parameters.
-std::vector<std::string> power_target_keys(bool intercept);
-
 /// Runs the simulated studies and writes power.csv and the report under `job.out`.
 StudyPowerSummary run_study_power(const StudyPowerJob& job);
 

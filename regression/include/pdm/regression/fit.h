@@ -22,6 +22,10 @@ std::string_view form_name(FitForm form);
 /// Parses "no_intercept" | "intercept" | "ridge"; throws InputError otherwise.
 FitForm parse_form(std::string_view text);
 
+/// The coefficient names in design-row order: "intercept" first when `intercept`, then the five
+/// motion parameter keys.
+std::vector<std::string> coefficient_keys(bool intercept);
+
 struct FitOptions {
   FitForm form = FitForm::no_intercept;
   double lambda = 0;         ///< ridge penalty (form ridge only; must be > 0 there)

@@ -8,7 +8,9 @@
 #include <string_view>
 #include <utility>
 
-namespace pdm::regression::detail {
+#include "pdm/common/error.h"
+
+namespace pdm {
 
 template <typename Enum, std::size_t N>
 struct EnumNames {
@@ -32,6 +34,12 @@ struct EnumNames {
       out.append(out.empty() ? "" : "|").append(n);
     return out;
   }
+  /// The value named `text`; InputError "<field>: expected a|b|c, got '<text>'" otherwise.
+  Enum parse_or_throw(std::string_view text, std::string_view field) const {
+    if (const auto value = parse(text)) return *value;
+    throw InputError(std::string(field) + ": expected " + choices() + ", got '" +
+                     std::string(text) + "'");
+  }
 };
 
-}  // namespace pdm::regression::detail
+}  // namespace pdm
