@@ -43,6 +43,15 @@ std::string png_bytes(cairo_surface_t* surface) {
   return png;
 }
 
+std::string finished_svg(cairo_surface_t* surface, const std::string& written) {
+  cairo_surface_finish(surface);
+  const auto status = cairo_surface_status(surface);
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw RuntimeError(std::string("cairo SVG: ") + cairo_status_to_string(status));
+  return normalise_svg_ids(written);
+}
+
 double nice_step(double span, int target) {
   const double raw = span / std::max(1, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));

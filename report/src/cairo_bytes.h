@@ -18,6 +18,10 @@ std::string normalise_svg_ids(const std::string& svg);
 /// Throws RuntimeError naming cairo's status when writing fails.
 std::string png_bytes(cairo_surface_t* surface);
 
+/// Finishes and destroys an SVG stream surface that wrote into `written` (append_to_string) and
+/// returns the SVG with normalised ids. Throws RuntimeError naming cairo's status when it failed.
+std::string finished_svg(cairo_surface_t* surface, const std::string& written);
+
 /// "Nice" tick step (1, 2 or 5 × 10^k) giving about `target` ticks over a span.
 double nice_step(double span, int target);
 

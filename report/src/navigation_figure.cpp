@@ -191,12 +191,7 @@ std::string render(ImageFormat format, int width_px, int height_px,
     cairo_surface_destroy(surface);
     return bytes;
   }
-  cairo_surface_finish(surface);
-  const cairo_status_t status = cairo_surface_status(surface);
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw RuntimeError(std::string("cairo: ") + cairo_status_to_string(status));
-  return detail::normalise_svg_ids(bytes);
+  return detail::finished_svg(surface, bytes);
 }
 
 // ---------------------------------------------------------------------------------- crowd figure

@@ -280,12 +280,7 @@ std::string render_svg(const Chart& chart) {
   cairo_t* cr = cairo_create(surface);
   Painter(cr, chart).draw();
   cairo_destroy(cr);
-  cairo_surface_finish(surface);
-  const auto status = cairo_surface_status(surface);
-  cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw RuntimeError(std::string("cairo SVG: ") + cairo_status_to_string(status));
-  return detail::normalise_svg_ids(svg);
+  return detail::finished_svg(surface, svg);
 }
 
 void write_png(const Chart& chart, const std::filesystem::path& path) {
