@@ -7,6 +7,7 @@
 #include <string>
 
 #include "pdm/common/csv.h"
+#include "pdm/common/enum_names.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/common/stats.h"
@@ -576,49 +577,28 @@ std::size_t TrackSet::point_count() const {
   return n;
 }
 
+constexpr EnumNames<TrackFormat, 5> kTrackFormatNames{{{{TrackFormat::automatic, "auto"},
+                                                        {TrackFormat::eth, "eth"},
+                                                        {TrackFormat::xy4, "xy4"},
+                                                        {TrackFormat::csv, "csv"},
+                                                        {TrackFormat::petrack, "petrack"}}}};
+constexpr EnumNames<LengthUnit, 3> kLengthUnitNames{
+    {{{LengthUnit::m, "m"}, {LengthUnit::cm, "cm"}, {LengthUnit::mm, "mm"}}}};
+
 TrackFormat parse_track_format(std::string_view name) {
-  if (name == "auto") return TrackFormat::automatic;
-  if (name == "eth") return TrackFormat::eth;
-  if (name == "xy4") return TrackFormat::xy4;
-  if (name == "csv") return TrackFormat::csv;
-  if (name == "petrack") return TrackFormat::petrack;
-  throw InputError("--format: expected auto, eth, xy4, csv or petrack, got '" + std::string(name) +
-                   "'");
+  return kTrackFormatNames.parse_or_throw(name, "--format");
 }
 
 std::string_view track_format_name(TrackFormat format) {
-  switch (format) {
-    case TrackFormat::automatic:
-      return "auto";
-    case TrackFormat::eth:
-      return "eth";
-    case TrackFormat::xy4:
-      return "xy4";
-    case TrackFormat::csv:
-      return "csv";
-    case TrackFormat::petrack:
-      return "petrack";
-  }
-  return "auto";
+  return kTrackFormatNames.name(format);
 }
 
 LengthUnit parse_length_unit(std::string_view name) {
-  if (name == "m") return LengthUnit::m;
-  if (name == "cm") return LengthUnit::cm;
-  if (name == "mm") return LengthUnit::mm;
-  throw InputError("--units: expected m, cm or mm, got '" + std::string(name) + "'");
+  return kLengthUnitNames.parse_or_throw(name, "--units");
 }
 
 std::string_view length_unit_name(LengthUnit unit) {
-  switch (unit) {
-    case LengthUnit::cm:
-      return "cm";
-    case LengthUnit::mm:
-      return "mm";
-    case LengthUnit::m:
-      break;
-  }
-  return "m";
+  return kLengthUnitNames.name(unit);
 }
 
 TrackFormat detect_track_format(std::string_view text, std::string_view source) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pdm/common/enum_names.h"
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
 #include "pdm/navigation/complementary.h"
@@ -242,15 +243,9 @@ void check_range(double v, double lo, double hi, const std::string& field) {
 }  // namespace
 
 const char* to_string(Decision decision) {
-  switch (decision) {
-    case Decision::stop:
-      return "stop";
-    case Decision::slow:
-      return "slow";
-    case Decision::continue_:
-      return "continue";
-  }
-  return "?";
+  static constexpr EnumNames<Decision, 3> kNames{
+      {{{Decision::stop, "stop"}, {Decision::slow, "slow"}, {Decision::continue_, "continue"}}}};
+  return kNames.name(decision).data();  // the names are string literals
 }
 
 CrossingScenario default_crossing_scenario() {

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "geometry.h"
+#include "pdm/common/enum_names.h"
 #include "pdm/common/error.h"
 #include "pdm/common/random.h"
 #include "pdm/common/text.h"
@@ -213,15 +214,9 @@ void check_positions(const Scenario& s, const std::vector<std::size_t>& group_of
 }  // namespace
 
 std::string_view to_string(Role role) {
-  switch (role) {
-    case Role::crowd:
-      return "crowd";
-    case Role::standing:
-      return "standing";
-    case Role::highlighted:
-      return "highlighted";
-  }
-  return "crowd";
+  static constexpr EnumNames<Role, 3> kNames{
+      {{{Role::crowd, "crowd"}, {Role::standing, "standing"}, {Role::highlighted, "highlighted"}}}};
+  return kNames.name(role);
 }
 
 std::string_view to_string(PhysicsMode mode) {

@@ -11,6 +11,7 @@
 #include <set>
 #include <system_error>
 
+#include "pdm/common/enum_names.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/common/sha256.h"
@@ -476,23 +477,15 @@ std::string site_detail::script_safe_json_string(std::string_view text) {
   return script_safe(dump_json(Json(std::string(text)), -1, "text"));
 }
 
+constexpr EnumNames<SiteMode, 3> kSiteModeNames{
+    {{{SiteMode::mturk, "mturk"}, {SiteMode::prolific, "prolific"}, {SiteMode::local, "local"}}}};
+
 std::string_view to_string(SiteMode mode) {
-  switch (mode) {
-    case SiteMode::mturk:
-      return "mturk";
-    case SiteMode::prolific:
-      return "prolific";
-    case SiteMode::local:
-      return "local";
-  }
-  return "local";
+  return kSiteModeNames.name(mode);
 }
 
 std::optional<SiteMode> parse_site_mode(std::string_view text) {
-  if (text == "mturk") return SiteMode::mturk;
-  if (text == "prolific") return SiteMode::prolific;
-  if (text == "local") return SiteMode::local;
-  return std::nullopt;
+  return kSiteModeNames.parse(text);
 }
 
 const std::vector<std::string>& likert_labels() {
