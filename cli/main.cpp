@@ -63,23 +63,16 @@ int run(int argc, char** argv) {
     std::fputs(app.help().c_str(), stdout);
   });
   register_all(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // CLI11 prints usage errors (and --help/--version) itself; usage errors exit 2.
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  } catch (const pdm::InputError& e) {
-    std::fprintf(stderr, "pdm: error: %s\n", e.what());
-    return 1;
-  } catch (const pdm::RuntimeError& e) {
-    std::fprintf(stderr, "pdm: error: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pdm: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  return report_errors("pdm", [&] {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      // CLI11 prints usage errors (and --help/--version) itself; usage errors exit 2.
+      const int code = app.exit(e);
+      return code == 0 ? 0 : 2;
+    }
+    return 0;
+  });
 }
 
 }  // namespace pdm::cli

@@ -1,5 +1,8 @@
 #include "pdm/common/error.h"
 
+#include <cstdio>
+#include <exception>
+
 namespace pdm {
 
 namespace {
@@ -23,5 +26,14 @@ std::string join_location(const std::string& file, long line, const std::string&
 InputError::InputError(const std::string& file, long line, const std::string& field,
                        const std::string& message)
     : std::runtime_error(join_location(file, line, field, message)) {}
+
+int report_errors(const char* program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return 1;
+  }
+}
 
 }  // namespace pdm

@@ -44,7 +44,7 @@ std::vector<pdm::navigation::ObservedPedestrian> read_dominances(int argc, char*
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return pdm::report_errors("complementary_robot", [&] {
     const auto pedestrians = read_dominances(argc, argv);
     const double d_des = *pdm::navigation::desired_dominance(pedestrians);
     const auto paper = pdm::regression::paper_model();  // D = (0.01, -0.07, -0.41, 0.05, 0.14)
@@ -68,11 +68,5 @@ int main(int argc, char** argv) {
                 pdm::format_fixed(solution.reachable_max, 4).c_str());
     if (!solution.note.empty()) std::printf("note: %s\n", solution.note.c_str());
     return 0;
-  } catch (const pdm::InputError& e) {
-    std::fprintf(stderr, "complementary_robot: error: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "complementary_robot: failed: %s\n", e.what());
-    return 1;
-  }
+  });
 }

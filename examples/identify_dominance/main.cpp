@@ -94,7 +94,7 @@ void print_table(const std::vector<pdm::identify::PedestrianEstimate>& pedestria
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return pdm::report_errors("identify_dominance", [&] {
     const Arguments a = parse_arguments(argc, argv);
     const pdm::identify::TrackSet tracks = pdm::identify::read_tracks(a.file, a.import);
     const pdm::regression::Model model = pdm::regression::paper_model();
@@ -106,11 +106,5 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(a.settings.seed));
     print_table(pedestrians);
     return 0;
-  } catch (const pdm::InputError& e) {
-    std::fprintf(stderr, "identify_dominance: error: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "identify_dominance: failed: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Errors that reach the user name where the problem is and what was expected, in one line.
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -21,5 +22,9 @@ class RuntimeError : public std::runtime_error {
  public:
   explicit RuntimeError(const std::string& message) : std::runtime_error(message) {}
 };
+
+/// A program's main body: returns what `body` returns, or, when `body` throws, prints the error
+/// as the one line "<program>: error: <message>" on stderr and returns 1.
+int report_errors(const char* program, const std::function<int()>& body);
 
 }  // namespace pdm
