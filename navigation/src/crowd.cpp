@@ -1,6 +1,7 @@
 #include "pdm/navigation/crowd.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -487,10 +488,25 @@ std::vector<CrowdRun> run_seeds(const scenarios::Scenario& sc, const Layout& lay
   return runs;
 }
 
-/// Sums over every robot-run, for the summary's means.
+/// The summary's means over robot-runs: each summary field and the per-run metric it averages.
+struct RunMean {
+  double CrowdSummary::*mean;
+  double RobotRunMetrics::*metric;
+};
+constexpr std::array<RunMean, 7> kRunMeans{{
+    {&CrowdSummary::intimate_time_mean_s, &RobotRunMetrics::intimate_time_s},
+    {&CrowdSummary::personal_time_mean_s, &RobotRunMetrics::personal_time_s},
+    {&CrowdSummary::gap_estimated_mean, &RobotRunMetrics::gap_estimated},
+    {&CrowdSummary::gap_true_mean, &RobotRunMetrics::gap_true},
+    {&CrowdSummary::gap_before_update_mean, &RobotRunMetrics::gap_before_update},
+    {&CrowdSummary::bias_true_mean, &RobotRunMetrics::bias_true},
+    {&CrowdSummary::gap_perceived_mean, &RobotRunMetrics::gap_perceived},
+}};
+
+/// Sums over every robot-run, for the summary's rates, medians and means.
 struct RobotRunTotals {
   std::vector<double> times, ratios, mins;
-  double intimate = 0, personal = 0, gap_e = 0, gap_t = 0, gap_l = 0, bias = 0, gap_p = 0;
+  std::array<double, kRunMeans.size()> sums{};  ///< in kRunMeans order
   int robot_runs = 0, successes = 0, collisions = 0;
 
   void add(const RobotRunMetrics& r, CrowdSummary& out) {
@@ -503,13 +519,8 @@ struct RobotRunTotals {
     }
     mins.push_back(r.min_distance_m);
     out.min_distance_min_m = std::min(out.min_distance_min_m, r.min_distance_m);
-    intimate += r.intimate_time_s;
-    personal += r.personal_time_s;
-    gap_e += r.gap_estimated;
-    gap_t += r.gap_true;
-    gap_l += r.gap_before_update;
-    bias += r.bias_true;
-    gap_p += r.gap_perceived;
+    for (std::size_t k = 0; k < kRunMeans.size(); ++k)
+      sums[k] += r.*kRunMeans[k].metric;
     out.updates += r.updates;
     out.gap_true_max = std::max(out.gap_true_max, r.gap_true);
     out.unreachable_updates += r.unreachable_updates;
@@ -521,13 +532,8 @@ struct RobotRunTotals {
     out.time_to_goal_median_s = median(times);
     out.path_length_ratio_median = median(ratios);
     out.min_distance_median_m = median(mins);
-    out.intimate_time_mean_s = intimate / robot_runs;
-    out.personal_time_mean_s = personal / robot_runs;
-    out.gap_estimated_mean = gap_e / robot_runs;
-    out.gap_true_mean = gap_t / robot_runs;
-    out.gap_before_update_mean = gap_l / robot_runs;
-    out.bias_true_mean = bias / robot_runs;
-    out.gap_perceived_mean = gap_p / robot_runs;
+    for (std::size_t k = 0; k < kRunMeans.size(); ++k)
+      out.*kRunMeans[k].mean = sums[k] / robot_runs;
   }
 };
 

@@ -85,10 +85,10 @@ struct RobotRunMetrics {
 /// One complementarity sample (per update).
 struct ComplementaritySample {
   double time_s = 0.0;
-  int robot = 0;
-  double d_robot = 0.0;
-  double d_des_estimated = 0.0;
-  double d_des_true = 0.0;
+  int robot = 0;                   ///< index among the run's robots
+  double d_robot = 0.0;            ///< the robot's dominance at time_s
+  double d_des_estimated = 0.0;    ///< target it tracks, from estimates (true before an update)
+  double d_des_true = 0.0;         ///< target from the pedestrians' true dominance
   double d_robot_perceived = 0.0;  ///< the estimator's view of the robot (NaN before an update)
 };
 
@@ -111,20 +111,21 @@ struct CrowdSummary {
   std::string scenario;
   int runs = 0;
   int robots_per_run = 0;
-  double success_rate = 0.0;
-  double collision_rate = 0.0;         ///< robot-runs with a body overlap
-  double time_to_goal_median_s = 0.0;  ///< over successful robot-runs
-  double path_length_ratio_median = 0.0;
-  double min_distance_min_m = 0.0;  ///< smallest over all runs
-  double min_distance_median_m = 0.0;
-  double intimate_time_mean_s = 0.0;
-  double personal_time_mean_s = 0.0;
-  double gap_estimated_mean = 0.0;
-  double gap_true_mean = 0.0;
-  double gap_before_update_mean = 0.0;
-  double gap_true_max = 0.0;    ///< worst robot-run mean
-  double bias_true_mean = 0.0;  ///< mean signed d_des(estimated) - d_des(true)
-  double gap_perceived_mean = 0.0;
+  // Over all robot-runs (RobotRunMetrics): shares, medians, extremes and means of its fields.
+  double success_rate = 0.0;              ///< share that reached the goal
+  double collision_rate = 0.0;            ///< share with a body overlap
+  double time_to_goal_median_s = 0.0;     ///< over successful robot-runs
+  double path_length_ratio_median = 0.0;  ///< over successful robot-runs
+  double min_distance_min_m = 0.0;        ///< smallest of min_distance_m
+  double min_distance_median_m = 0.0;     ///< median of min_distance_m
+  double intimate_time_mean_s = 0.0;      ///< mean of intimate_time_s
+  double personal_time_mean_s = 0.0;      ///< mean of personal_time_s
+  double gap_estimated_mean = 0.0;        ///< mean of gap_estimated
+  double gap_true_mean = 0.0;             ///< mean of gap_true
+  double gap_before_update_mean = 0.0;    ///< mean of gap_before_update
+  double gap_true_max = 0.0;              ///< largest gap_true (the worst robot-run)
+  double bias_true_mean = 0.0;            ///< mean of bias_true (signed)
+  double gap_perceived_mean = 0.0;        ///< mean of gap_perceived
   /// Per-pedestrian estimates after settling: mean d_est - d_true and mean |d_est - d_true|.
   double pedestrian_error_mean = 0.0;
   double pedestrian_abs_error_mean = 0.0;

@@ -77,13 +77,15 @@ struct PlannerSettings {
   int brake_samples = 8;  ///< decelerations evenly spaced down to -max_brake (0 is always sampled)
   int accel_samples = 4;  ///< accelerations evenly spaced up to +max_accel
   int steer_samples = 7;  ///< evenly from -max_steer to +max_steer
-  double w_speed = 4.0;
-  double w_lateral = 2.0;
-  double w_heading = 5.0;
-  double w_accel = 0.3;
-  double w_yaw = 0.5;
-  double w_jerk = 0.3;
-  double w_lane = 20.0;  ///< manoeuvre: body outside the own lane
+  // Weights of the rollout cost's terms, each the square of the quantity named (summed over the
+  // rollout's steps unless said otherwise).
+  double w_speed = 4.0;    ///< (speed - reference speed) / desired speed
+  double w_lateral = 2.0;  ///< offset from the lane centre / lane half-width
+  double w_heading = 5.0;  ///< heading against the road direction (rad)
+  double w_accel = 0.3;    ///< acceleration / its limit (max accel, or max brake when braking)
+  double w_yaw = 0.5;      ///< yaw rate / (0.5 rad/s)
+  double w_jerk = 0.3;     ///< (acceleration - previous control's) / max brake, once per rollout
+  double w_lane = 20.0;    ///< manoeuvre: body outside the own lane (the weight itself per step)
 };
 
 /// stop: the vehicle comes to a standstill before the crossing and the pedestrian is through the
