@@ -491,20 +491,20 @@ StageResult stage_navigation(Context& c) {
       if (smp.robot == 0)
         first.push_back(
             Json::array({smp.time_s, smp.d_robot, smp.d_des_estimated, smp.d_des_true}));
-    summary.push_back({{"scenario", name},
-                       {"runs", r.runs},
-                       {"robots", r.robots_per_run},
-                       {"success_rate", r.success_rate},
-                       {"collision_rate", r.collision_rate},
-                       {"time_to_goal_median_s", r.time_to_goal_median_s},
-                       {"path_length_ratio_median", r.path_length_ratio_median},
-                       {"min_distance_min_m", r.min_distance_min_m},
-                       {"min_distance_median_m", r.min_distance_median_m},
-                       {"intimate_time_mean_s", r.intimate_time_mean_s},
-                       {"personal_time_mean_s", r.personal_time_mean_s},
-                       {"gap_estimated_mean", r.gap_estimated_mean},
-                       {"gap_true_mean", r.gap_true_mean},
-                       {"first_run_samples", first}});
+    Json entry = {{"scenario", name}, {"runs", r.runs}, {"robots", r.robots_per_run}};
+    // Outcome, proximity and complementarity, as the report's navigation table reads them.
+    entry.update({{"success_rate", r.success_rate},
+                  {"collision_rate", r.collision_rate},
+                  {"time_to_goal_median_s", r.time_to_goal_median_s},
+                  {"path_length_ratio_median", r.path_length_ratio_median}});
+    entry.update({{"min_distance_min_m", r.min_distance_min_m},
+                  {"min_distance_median_m", r.min_distance_median_m},
+                  {"intimate_time_mean_s", r.intimate_time_mean_s},
+                  {"personal_time_mean_s", r.personal_time_mean_s}});
+    entry.update(
+        {{"gap_estimated_mean", r.gap_estimated_mean}, {"gap_true_mean", r.gap_true_mean}});
+    entry["first_run_samples"] = first;
+    summary.push_back(entry);
     outputs.push_back(dir);
   }
   write_json(c.at("navigation/summary.json"), summary);
