@@ -21,7 +21,7 @@ class WorkerPool {
  public:
   /// `threads` >= 1 in total, the caller included: threads - 1 workers are started.
   explicit WorkerPool(int threads);
-  ~WorkerPool();
+  ~WorkerPool();  ///< stops the workers and joins them
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 

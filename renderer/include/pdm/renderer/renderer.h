@@ -17,9 +17,9 @@ namespace pdm::renderer {
 
 /// An RGBA8 image with rows stored bottom-up (OpenGL order).
 struct Image {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> rgba;
+  int width = 0;                   ///< pixels per row
+  int height = 0;                  ///< rows
+  std::vector<std::uint8_t> rgba;  ///< 4 bytes per pixel, row by row from the bottom
   /// Pixel at column x, row y counted from the TOP (screen convention).
   std::array<std::uint8_t, 4> pixel(int x, int y_from_top) const;
 };

@@ -103,10 +103,10 @@ class World {
   /// The agent neighbours found in the last compute step, nearest first (for tests and tools).
   std::vector<AgentId> neighbors(AgentId agent) const;
 
-  float time_step_s() const;
-  double time_s() const;  ///< simulated time (steps * dt, accumulated in double)
-  std::int64_t step_count() const;
-  int threads() const;
+  float time_step_s() const;        ///< dt of one step (WorldSettings::time_step_s)
+  double time_s() const;            ///< simulated time (steps * dt, accumulated in double)
+  std::int64_t step_count() const;  ///< step() calls so far
+  int threads() const;              ///< worker threads of the per-agent loop
 
  private:
   struct Impl;
