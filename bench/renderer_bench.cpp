@@ -135,81 +135,82 @@ BENCHMARK(BM_Encode1920x540)
     ->MeasureProcessCPUTime()
     ->Iterations(3);
 
-// One question video's whole per-frame job: render the question half (MSAA 4x, 960x540),
-// convert, copy the cached reference half, encode the 1920x540 composite.
-void BM_StimulusFrame(benchmark::State& state) {
-  RenderSettings s;
-  sim::Trajectory traj = crowd().trajectory;
-  const std::size_t n = 150;  // 5 s per iteration
-  traj.times_s.resize(n);
-  traj.positions.resize(n * 41);
-  traj.velocities.resize(n * 41);
-  const FrameSequence reference = render_sequence(crowd().scene, traj, s, &character());
-  const auto path = std::filesystem::temp_directory_path() / "pdm_renderer_bench_stim.mp4";
+/// A 5 s question clip of the crowd with its rendered reference half, as a stimulus video job
+/// gets it (the project's character, no progress output).
+struct StimulusClip {
+  RenderSettings settings;
+  sim::Trajectory trajectory = crowd().trajectory;
+  FrameSequence reference;
   StimulusOptions options;
-  options.character = &character();
-  options.progress = false;
-  std::size_t frames = 0;
-  for (auto _ : state)
-    frames += render_stimulus(crowd().scene, traj, reference, s, path, options).frame_count;
-  std::filesystem::remove(path);
+};
+
+StimulusClip five_second_clip() {
+  StimulusClip clip;
+  const std::size_t n = 150;
+  clip.trajectory.times_s.resize(n);
+  clip.trajectory.positions.resize(n * 41);
+  clip.trajectory.velocities.resize(n * 41);
+  clip.reference = render_sequence(crowd().scene, clip.trajectory, clip.settings, &character());
+  clip.options.character = &character();
+  clip.options.progress = false;
+  return clip;
+}
+
+std::size_t render_clip(const StimulusClip& clip, const std::filesystem::path& path) {
+  return render_stimulus(crowd().scene, clip.trajectory, clip.reference, clip.settings, path,
+                         clip.options)
+      .frame_count;
+}
+
+/// Counters of a stimulus bench that rendered `frames` in all: fps, and `set_minutes` = minutes
+/// for the default set at this rate = (seconds per frame) x set frames / 60 (an inverted rate
+/// counter reports elapsed / value).
+void count_set_rate(benchmark::State& state, std::size_t frames, const char* set_minutes) {
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
-  // minutes for the set in one process = (seconds per frame) x set frames / 60; an inverted
-  // rate counter reports elapsed / value.
-  state.counters["set_min_1proc"] =
+  state.counters[set_minutes] =
       benchmark::Counter(static_cast<double>(frames) * 60.0 / kSetFrames,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_StimulusFrame)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MeasureProcessCPUTime()
-    ->Iterations(2);
+
+/// A stimulus bench runs whole videos: wall-clock and process CPU, two iterations.
+void whole_videos(benchmark::internal::Benchmark* bench) {
+  bench->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Iterations(2);
+}
+
+// One question video's whole per-frame job: render the question half (MSAA 4x, 960x540),
+// convert, copy the cached reference half, encode the 1920x540 composite.
+void BM_StimulusFrame(benchmark::State& state) {
+  const StimulusClip clip = five_second_clip();
+  const auto path = std::filesystem::temp_directory_path() / "pdm_renderer_bench_stim.mp4";
+  std::size_t frames = 0;
+  for (auto _ : state)
+    frames += render_clip(clip, path);
+  std::filesystem::remove(path);
+  count_set_rate(state, frames, "set_min_1proc");
+}
+BENCHMARK(BM_StimulusFrame)->Apply(whole_videos);
 
 // The whole-set estimate as `pdm stimuli build --jobs 2` runs it: two question videos rendered
 // and encoded at once (each with its own renderer and encoder thread), 5 s each per iteration.
 // set_min = minutes for the 31,200-frame default set at this aggregate rate (the 4 reference
 // halves, simulation and PNG-free bookkeeping are not included; they are about 4 % of frames).
 void BM_StimulusSetTwoJobs(benchmark::State& state) {
-  RenderSettings s;
-  sim::Trajectory traj = crowd().trajectory;
-  const std::size_t n = 150;
-  traj.times_s.resize(n);
-  traj.positions.resize(n * 41);
-  traj.velocities.resize(n * 41);
-  const FrameSequence reference = render_sequence(crowd().scene, traj, s, &character());
+  const StimulusClip clip = five_second_clip();
   const auto dir = std::filesystem::temp_directory_path();
-  StimulusOptions options;
-  options.character = &character();
-  options.progress = false;
   std::size_t frames = 0;
   for (auto _ : state) {
     std::size_t other = 0;
-    std::thread job([&] {
-      other =
-          render_stimulus(crowd().scene, traj, reference, s, dir / "pdm_bench_job2.mp4", options)
-              .frame_count;
-    });
-    frames +=
-        render_stimulus(crowd().scene, traj, reference, s, dir / "pdm_bench_job1.mp4", options)
-            .frame_count;
+    std::thread job([&] { other = render_clip(clip, dir / "pdm_bench_job2.mp4"); });
+    frames += render_clip(clip, dir / "pdm_bench_job1.mp4");
     job.join();
     frames += other;
   }
   std::filesystem::remove(dir / "pdm_bench_job1.mp4");
   std::filesystem::remove(dir / "pdm_bench_job2.mp4");
-  state.counters["fps"] =
-      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
-  state.counters["set_min"] =
-      benchmark::Counter(static_cast<double>(frames) * 60.0 / kSetFrames,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  count_set_rate(state, frames, "set_min");
 }
-BENCHMARK(BM_StimulusSetTwoJobs)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MeasureProcessCPUTime()
-    ->Iterations(2);
+BENCHMARK(BM_StimulusSetTwoJobs)->Apply(whole_videos);
 
 }  // namespace
 
