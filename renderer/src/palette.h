@@ -19,29 +19,19 @@ struct AgentColours {
   Rgb shirt, trousers, skin;
 };
 
-inline constexpr std::array<Rgb, 12> kShirts{{{0.20F, 0.38F, 0.70F},
-                                              {0.16F, 0.52F, 0.42F},
-                                              {0.42F, 0.44F, 0.47F},
-                                              {0.85F, 0.86F, 0.84F},
-                                              {0.12F, 0.18F, 0.36F},
-                                              {0.36F, 0.50F, 0.22F},
-                                              {0.44F, 0.62F, 0.78F},
-                                              {0.22F, 0.22F, 0.24F},
-                                              {0.30F, 0.60F, 0.62F},
-                                              {0.38F, 0.32F, 0.58F},
-                                              {0.58F, 0.66F, 0.52F},
-                                              {0.14F, 0.34F, 0.30F}}};
-inline constexpr std::array<Rgb, 6> kTrousers{{{0.16F, 0.18F, 0.24F},
-                                               {0.26F, 0.28F, 0.32F},
-                                               {0.12F, 0.12F, 0.13F},
-                                               {0.22F, 0.30F, 0.45F},
-                                               {0.34F, 0.31F, 0.26F},
-                                               {0.40F, 0.42F, 0.44F}}};
-inline constexpr std::array<Rgb, 5> kSkins{{{0.86F, 0.68F, 0.56F},
-                                            {0.74F, 0.56F, 0.42F},
-                                            {0.56F, 0.40F, 0.30F},
-                                            {0.40F, 0.28F, 0.20F},
-                                            {0.90F, 0.74F, 0.62F}}};
+// The three tables as swatch rows (kept compact by hand; clang-format would give one per line).
+// clang-format off
+inline constexpr std::array<Rgb, 12> kShirts{{
+    {0.20F, 0.38F, 0.70F}, {0.16F, 0.52F, 0.42F}, {0.42F, 0.44F, 0.47F}, {0.85F, 0.86F, 0.84F},
+    {0.12F, 0.18F, 0.36F}, {0.36F, 0.50F, 0.22F}, {0.44F, 0.62F, 0.78F}, {0.22F, 0.22F, 0.24F},
+    {0.30F, 0.60F, 0.62F}, {0.38F, 0.32F, 0.58F}, {0.58F, 0.66F, 0.52F}, {0.14F, 0.34F, 0.30F}}};
+inline constexpr std::array<Rgb, 6> kTrousers{{
+    {0.16F, 0.18F, 0.24F}, {0.26F, 0.28F, 0.32F}, {0.12F, 0.12F, 0.13F},
+    {0.22F, 0.30F, 0.45F}, {0.34F, 0.31F, 0.26F}, {0.40F, 0.42F, 0.44F}}};
+inline constexpr std::array<Rgb, 5> kSkins{{
+    {0.86F, 0.68F, 0.56F}, {0.74F, 0.56F, 0.42F}, {0.56F, 0.40F, 0.30F}, {0.40F, 0.28F, 0.20F},
+    {0.90F, 0.74F, 0.62F}}};
+// clang-format on
 
 inline AgentColours agent_colours(const RenderAgent& agent) {
   // Different strides through the tables so combinations vary with the index.
