@@ -91,6 +91,7 @@ py::array_t<std::int64_t> add_agents(World& world, py::handle positions,
 }
 
 void bind_agent_settings(py::module_& m) {
+  const AgentSettings defaults;  // the constructor's keyword defaults
   py::class_<AgentSettings>(m, "AgentSettings", "Per-agent ORCA settings (RVO2's names in docs).")
       .def(py::init([](float neighbor_dist_m, int max_neighbors, float time_horizon_s,
                        float time_horizon_obst_s, float radius_m, float max_speed_mps,
@@ -105,18 +106,27 @@ void bind_agent_settings(py::module_& m) {
              s.pref_speed_mps = pref_speed_mps;
              return s;
            }),
-           py::arg("neighbor_dist_m") = 15.0F, py::arg("max_neighbors") = 10,
-           py::arg("time_horizon_s") = 10.0F, py::arg("time_horizon_obst_s") = 10.0F,
-           py::arg("radius_m") = 1.5F, py::arg("max_speed_mps") = 2.0F,
-           py::arg("pref_speed_mps") = 1.0F)
-      .def_readwrite("neighbor_dist_m", &AgentSettings::neighbor_dist_m)
-      .def_readwrite("max_neighbors", &AgentSettings::max_neighbors)
-      .def_readwrite("time_horizon_s", &AgentSettings::time_horizon_s)
-      .def_readwrite("time_horizon_obst_s", &AgentSettings::time_horizon_obst_s)
-      .def_readwrite("radius_m", &AgentSettings::radius_m)
-      .def_readwrite("max_speed_mps", &AgentSettings::max_speed_mps)
-      .def_readwrite("pref_speed_mps", &AgentSettings::pref_speed_mps)
-      .def_readwrite("obstacle_radius_m", &AgentSettings::obstacle_radius_m);
+           py::arg("neighbor_dist_m") = defaults.neighbor_dist_m,
+           py::arg("max_neighbors") = defaults.max_neighbors,
+           py::arg("time_horizon_s") = defaults.time_horizon_s,
+           py::arg("time_horizon_obst_s") = defaults.time_horizon_obst_s,
+           py::arg("radius_m") = defaults.radius_m,
+           py::arg("max_speed_mps") = defaults.max_speed_mps,
+           py::arg("pref_speed_mps") = defaults.pref_speed_mps)
+      .def_readwrite("neighbor_dist_m", &AgentSettings::neighbor_dist_m,
+                     "RVO2's neighborDist: max centre distance of considered agents (m)")
+      .def_readwrite("max_neighbors", &AgentSettings::max_neighbors,
+                     "RVO2's maxNeighbors: at most this many nearest agents")
+      .def_readwrite("time_horizon_s", &AgentSettings::time_horizon_s,
+                     "RVO2's timeHorizon (the planning horizon) with respect to agents (s)")
+      .def_readwrite("time_horizon_obst_s", &AgentSettings::time_horizon_obst_s,
+                     "RVO2's timeHorizonObst: the horizon with respect to obstacles (s)")
+      .def_readwrite("radius_m", &AgentSettings::radius_m, "ORCA radius (personal space, m)")
+      .def_readwrite("max_speed_mps", &AgentSettings::max_speed_mps, "hard speed cap (m/s)")
+      .def_readwrite("pref_speed_mps", &AgentSettings::pref_speed_mps,
+                     "preferred speed towards the goal (m/s)")
+      .def_readwrite("obstacle_radius_m", &AgentSettings::obstacle_radius_m,
+                     "radius used against obstacles; None: radius_m (RVO2's semantics)");
 }
 
 }  // namespace
