@@ -285,6 +285,33 @@ void rater_models_section(Document& doc, const Inputs& in) {
       "with D; its intervals ignore the video effect, which the LMM models.");
 }
 
+void reliability_section(Document& doc, const Inputs& in) {
+  doc.heading("Reliability of the four items");
+  Table t = make_table({"scope", "videos", "complete ratings", "raters", "Cronbach's alpha",
+                        "ICC(1) single rating", "ICC(1,k) video mean", "k0"});
+  const auto col = [&](const CsvRecord& r, const char* name) {
+    const auto j = in.reliability.column(name);
+    return j && *j < r.fields.size() ? r.fields[*j] : std::string();
+  };
+  for (const auto& r : in.reliability.rows)
+    t.rows.push_back({col(r, "scope"), col(r, "videos"), col(r, "ratings"), col(r, "raters"),
+                      opt_number(col(r, "cronbach_alpha")), opt_number(col(r, "icc1")),
+                      opt_number(col(r, "icc1k")), opt_number(col(r, "k0"), 1)});
+  doc.table(t);
+  std::string excluded;
+  for (const auto& [reason, n] : in.labels["excluded_by_reason"].items())
+    excluded += (excluded.empty() ? "" : ", ") + reason + " " + std::to_string(n.get<int>());
+  doc.paragraph(
+      "Items: Dominant, Confident, Submissive and Withdrawn (the last two reversed), 1..5. "
+      "Label d = ((V_dom + V_conf + 6 - V_sub + 6 - V_with) - 4) / 16 per video. Alpha over the "
+      "complete (rater, video) records; one-way random ICC over videos of the per-rater d. "
+      "Assignments imported: " +
+      std::to_string(in.labels["assignments"].get<int>()) + ", used " +
+      std::to_string(in.labels["included"].get<int>()) +
+      (excluded.empty() ? std::string(", none flagged") : ", flagged: " + excluded) +
+      ". The paper does not report these figures.");
+}
+
 void trajectories_section(Document& doc, const Inputs& in, const fs::path& report) {
   doc.heading("Trajectories (paper, Figure \"trajectories\")");
   for (const auto& [code, name] : std::vector<std::pair<std::string, std::string>>{
@@ -335,36 +362,9 @@ void exit_section(Document& doc, const Inputs& in, const fs::path& report) {
       "variants.");
 }
 
-void reliability_section(Document& doc, const Inputs& in) {
-  doc.heading("Reliability of the four items");
-  Table t = make_table({"scope", "videos", "complete ratings", "raters", "Cronbach's alpha",
-                        "ICC(1) single rating", "ICC(1,k) video mean", "k0"});
-  const auto col = [&](const CsvRecord& r, const char* name) {
-    const auto j = in.reliability.column(name);
-    return j && *j < r.fields.size() ? r.fields[*j] : std::string();
-  };
-  for (const auto& r : in.reliability.rows)
-    t.rows.push_back({col(r, "scope"), col(r, "videos"), col(r, "ratings"), col(r, "raters"),
-                      opt_number(col(r, "cronbach_alpha")), opt_number(col(r, "icc1")),
-                      opt_number(col(r, "icc1k")), opt_number(col(r, "k0"), 1)});
-  doc.table(t);
-  std::string excluded;
-  for (const auto& [reason, n] : in.labels["excluded_by_reason"].items())
-    excluded += (excluded.empty() ? "" : ", ") + reason + " " + std::to_string(n.get<int>());
-  doc.paragraph(
-      "Items: Dominant, Confident, Submissive and Withdrawn (the last two reversed), 1..5. "
-      "Label d = ((V_dom + V_conf + 6 - V_sub + 6 - V_with) - 4) / 16 per video. Alpha over the "
-      "complete (rater, video) records; one-way random ICC over videos of the per-rater d. "
-      "Assignments imported: " +
-      std::to_string(in.labels["assignments"].get<int>()) + ", used " +
-      std::to_string(in.labels["included"].get<int>()) +
-      (excluded.empty() ? std::string(", none flagged") : ", flagged: " + excluded) +
-      ". The paper does not report these figures.");
-}
-
 void identify_section(Document& doc, const Inputs& in, const fs::path& report) {
+  const Json& s = in.identify;  // the identify stage's summary
   doc.heading("Identification on real trajectories (ETH)");
-  const Json& s = in.identify;
   if (s.value("skipped", false)) {
     doc.paragraph("Skipped: " + s.value("reason", std::string()) + ".");
     return;
@@ -392,12 +392,12 @@ void identify_section(Document& doc, const Inputs& in, const fs::path& report) {
       "red dominant).");
 }
 
-void navigation_section(Document& doc, const Inputs& in) {
-  doc.heading("Robot navigation with complementary dominance");
+/// One row per navigation scenario of navigation/summary.json.
+Table navigation_table(const Json& summary) {
   Table t = make_table({"scenario", "runs", "success", "collisions", "time to goal (median, s)",
                         "path length ratio", "min distance (smallest / median, m)",
                         "personal-zone time (mean, s)", "|d_robot - d_des| estimated / true"});
-  for (const auto& s : in.navigation)
+  for (const auto& s : summary)
     t.rows.push_back({s["scenario"].get<std::string>(), std::to_string(s["runs"].get<int>()),
                       fx(s["success_rate"].get<double>()), fx(s["collision_rate"].get<double>()),
                       fx(s["time_to_goal_median_s"].get<double>(), 2),
@@ -407,14 +407,12 @@ void navigation_section(Document& doc, const Inputs& in) {
                       fx(s["personal_time_mean_s"].get<double>(), 2),
                       fx(s["gap_estimated_mean"].get<double>(), 4) + " / " +
                           fx(s["gap_true_mean"].get<double>(), 4)});
-  doc.table(t);
-  doc.paragraph(
-      "One robot per run among the scenario's pedestrians (parameters drawn per seed); every 2 s "
-      "it re-estimates the pedestrians' dominance from noisy tracks (sigma 0.05 m) with the "
-      "identification runtime and takes the complementary parameters for d_des = mean(1 - d_i). "
-      "A reduced number of seeded runs per scenario (docs/navigation.md reports 100). The paper "
-      "shows this qualitatively; it gives no numbers to compare with.");
-  for (const auto& s : in.navigation) {
+  return t;
+}
+
+/// Per scenario, the complementarity over time of its first seeded run.
+void add_navigation_charts(Document& doc, const Json& summary) {
+  for (const auto& s : summary) {
     Chart c;
     c.x_label = "time (s)";
     c.y_label = "dominance (0..1)";
@@ -438,6 +436,18 @@ void navigation_section(Document& doc, const Inputs& in) {
                     "dominance. Horizontal axis: simulated time, s; vertical: dominance 0..1.",
                 c});
   }
+}
+
+void navigation_section(Document& doc, const Inputs& in) {
+  doc.heading("Robot navigation with complementary dominance");
+  doc.table(navigation_table(in.navigation));
+  doc.paragraph(
+      "One robot per run among the scenario's pedestrians (parameters drawn per seed); every 2 s "
+      "it re-estimates the pedestrians' dominance from noisy tracks (sigma 0.05 m) with the "
+      "identification runtime and takes the complementary parameters for d_des = mean(1 - d_i). "
+      "A reduced number of seeded runs per scenario (docs/navigation.md reports 100). The paper "
+      "shows this qualitatively; it gives no numbers to compare with.");
+  add_navigation_charts(doc, in.navigation);
 }
 
 void vehicle_section(Document& doc, const Inputs& in) {
