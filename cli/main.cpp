@@ -9,19 +9,9 @@
 namespace pdm::cli {
 
 CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description) {
-  for (auto* sub : app.get_subcommands([](const CLI::App*) { return true; }))
-    if (sub->get_name() == name) return *sub;
   auto* sub = app.add_subcommand(name, description);
   sub->require_subcommand(1);
   return *sub;
-}
-
-CLI::App& stimuli_noun(CLI::App& app) {
-  return noun(app, "stimuli", "stimulus sets: design the videos' parameters, build them");
-}
-
-CLI::App& study_noun(CLI::App& app) {
-  return noun(app, "study", "the perception study: plan, site, imports, labels");
 }
 
 namespace {
@@ -31,14 +21,17 @@ void register_all(CLI::App& app) {
   // runtime. `pdm --help` lists them in this order.
   register_reproduce(app);
   register_simulate(app);
-  register_stimuli(app);
-  register_stimuli_build(app);
+  CLI::App& stimuli =
+      noun(app, "stimuli", "stimulus sets: design the videos' parameters, build them");
+  register_stimuli(stimuli);
+  register_stimuli_build(stimuli);
   register_render(app);
-  register_study(app);
-  register_study_site(app);
-  register_study_serve(app);
-  register_simulate_raters(app);
-  register_study_power(app);
+  CLI::App& study = noun(app, "study", "the perception study: plan, site, imports, labels");
+  register_study(study);
+  register_study_site(study);
+  register_study_serve(study);
+  register_simulate_raters(study);
+  register_study_power(study);
   register_fit(app);
   register_model(app);
   register_identify(app);

@@ -31,6 +31,20 @@ std::string frame_size_text(const renderer::RenderSettings& settings) {
   return std::to_string(settings.width) + "x" + std::to_string(settings.height);
 }
 
+void add_rater_panel_options(CLI::App* cmd, regression::RaterModel& raters) {
+  CLI::Option_group* panel = cmd->add_option_group("rater panel", "the simulated raters");
+  panel->option_defaults()->always_capture_default();
+  panel->add_option("--careless", raters.careless_share,
+                    "share of careless participants (random answers, fail the attention check)");
+  panel->add_option(
+      "--video-sd", raters.video_sd,
+      "sd of the per-video effect in dominance units (0 = raters are the only noise)");
+  panel->add_option("--leniency-sd", raters.leniency_sd,
+                    "sd of per-rater leniency (dominance units)");
+  panel->add_option("--concentration", raters.concentration,
+                    "Beta concentration of a rater's impression of a video (larger = less noise)");
+}
+
 std::string comma_list(const std::vector<std::string>& items) {
   std::string text;
   for (const auto& item : items)

@@ -1,10 +1,12 @@
 #pragma once
 // Option parsing shared by several verbs: values of the form AxB (frame sizes, shards) and the
 // text of a settings struct's default, so that a default is written only in its settings struct.
+#include <CLI/CLI.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "pdm/regression/panel.h"
 #include "pdm/renderer/scene.h"
 
 namespace pdm::cli {
@@ -20,6 +22,10 @@ void parse_frame_size(const std::string& text, const std::string& field,
 
 /// "WIDTHxHEIGHT" of `settings` (the text of the --size default).
 std::string frame_size_text(const renderer::RenderSettings& settings);
+
+/// The rater panel's options (--careless, --video-sd, --leniency-sd, --concentration) as one
+/// group of `cmd`, bound to `raters` (defaults: its fields' initial values).
+void add_rater_panel_options(CLI::App* cmd, regression::RaterModel& raters);
 
 /// The items joined by commas (the text of a list option's default).
 std::string comma_list(const std::vector<std::string>& items);

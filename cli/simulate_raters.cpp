@@ -2,6 +2,7 @@
 // truth model and the rater model of docs/model.md.
 #include <cstdio>
 
+#include "options.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/pipeline/synthetic_ratings.h"
@@ -12,8 +13,7 @@
 
 namespace pdm::cli {
 
-void register_simulate_raters(CLI::App& app) {
-  auto& study = study_noun(app);
+void register_simulate_raters(CLI::App& study) {
   struct Options {
     std::string set, plan, truth = "paper", out;
     std::uint64_t seed = 1;
@@ -26,18 +26,7 @@ void register_simulate_raters(CLI::App& app) {
   cmd->add_option("--plan", o->plan, "plan.csv (pdm study plan)")->required();
   cmd->add_option("--truth", o->truth, "truth model: paper or a model.json")->capture_default_str();
   cmd->add_option("--seed", o->seed, "panel seed")->capture_default_str();
-  cmd->add_option("--careless", o->raters.careless_share,
-                  "share of careless participants (random answers, fail the attention check)")
-      ->capture_default_str();
-  cmd->add_option("--video-sd", o->raters.video_sd,
-                  "sd of the per-video effect in dominance units (0 = raters are the only noise)")
-      ->capture_default_str();
-  cmd->add_option("--leniency-sd", o->raters.leniency_sd,
-                  "sd of per-rater leniency (dominance units)")
-      ->capture_default_str();
-  cmd->add_option("--concentration", o->raters.concentration,
-                  "Beta concentration of a rater's impression of a video (larger = less noise)")
-      ->capture_default_str();
+  add_rater_panel_options(cmd, o->raters);
   cmd->add_option("-o,--out", o->out, "batch results CSV to write")->required();
   cmd->callback([o] {
     const auto manifest = study::read_manifest(o->set);

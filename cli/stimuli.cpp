@@ -37,10 +37,10 @@ void run_design(DesignArgs& a) {
 
 }  // namespace
 
-void register_stimuli(CLI::App& app) {
+void register_stimuli(CLI::App& stimuli) {
   auto args = std::make_shared<DesignArgs>();
   auto& job = args->job;
-  auto* cmd = stimuli_noun(app).add_subcommand(
+  auto* cmd = stimuli.add_subcommand(
       "design",
       "draw the highlighted agent's five parameters per question video; write the manifest");
   cmd->add_option("--per-scenario", job.design.per_scenario, "question videos per scenario")

@@ -87,8 +87,7 @@ void run_build(const BuildArgs& a) {
 
 }  // namespace
 
-void register_stimuli_build(CLI::App& app) {
-  CLI::App& stimuli = stimuli_noun(app);
+void register_stimuli_build(CLI::App& stimuli) {
   auto args = std::make_shared<BuildArgs>();
   auto* cmd = stimuli.add_subcommand(
       "build", "simulate and render every manifest entry (resumable, parallel, shardable)");

@@ -150,8 +150,7 @@ void register_labels(CLI::App& study) {
 
 }  // namespace
 
-void register_study(CLI::App& app) {
-  CLI::App& study = study_noun(app);
+void register_study(CLI::App& study) {
   register_plan(study);
   register_import(study);
   register_labels(study);

@@ -106,8 +106,7 @@ void run_power(PowerArgs& a) {
 
 }  // namespace
 
-void register_study_power(CLI::App& app) {
-  CLI::App& study = study_noun(app);
+void register_study_power(CLI::App& study) {
   auto a = std::make_shared<PowerArgs>();
   auto* cmd = study.add_subcommand(
       "power", "plan a study's size: expected interval widths and LOOCV MAE by simulation");
@@ -127,16 +126,7 @@ void register_study_power(CLI::App& app) {
   cmd->add_option("--model", a->model, "ols (the paper's fit) | mixed (LMM; much slower)")
       ->capture_default_str();
   cmd->add_option("--form", a->form, "no_intercept | intercept")->capture_default_str();
-  cmd->add_option("--video-sd", a->job.options.raters.video_sd, "panel: per-video effect sd")
-      ->capture_default_str();
-  cmd->add_option("--leniency-sd", a->job.options.raters.leniency_sd, "panel: rater leniency sd")
-      ->capture_default_str();
-  cmd->add_option("--concentration", a->job.options.raters.concentration,
-                  "panel: Beta concentration")
-      ->capture_default_str();
-  cmd->add_option("--careless", a->job.options.raters.careless_share,
-                  "panel: share of careless raters")
-      ->capture_default_str();
+  add_rater_panel_options(cmd, a->job.options.raters);
   cmd->add_option("--seed", a->job.options.seed, "seed of the simulated studies")
       ->capture_default_str();
   cmd->add_option("--jobs", a->jobs, "worker threads (0 = cores; results do not depend on it)")

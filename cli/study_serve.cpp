@@ -208,8 +208,7 @@ void register_exclude(CLI::App& study) {
 
 }  // namespace
 
-void register_study_serve(CLI::App& app) {
-  CLI::App& study = study_noun(app);
+void register_study_serve(CLI::App& study) {
   register_serve(study);
   register_status(study);
   register_participants(study);

@@ -53,8 +53,7 @@ void run_site(const SiteArgs& a) {
 
 }  // namespace
 
-void register_study_site(CLI::App& app) {
-  auto& study = study_noun(app);
+void register_study_site(CLI::App& study) {
   auto args = std::make_shared<SiteArgs>();
   auto* cmd = study.add_subcommand(
       "site",

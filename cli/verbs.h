@@ -1,36 +1,34 @@
 #pragma once
 // Verb registration for the `pdm` command. Each verb file defines one register_* function that
-// adds its subcommand (and options) to the app; the callback parses nothing itself, calls one
-// library function and prints a short summary. Errors are thrown as pdm::InputError (bad input)
-// or pdm::RuntimeError and reported by main() as one line with exit status 1.
+// adds its subcommands (and options) to the app or to their noun; the callback parses nothing
+// itself, calls one library function and prints a short summary. Errors are thrown as
+// pdm::InputError (bad input) or pdm::RuntimeError and reported by main() as one line with exit
+// status 1.
 #include <CLI/CLI.hpp>
 #include <string>
 
 namespace pdm::cli {
 
-/// Returns the noun subcommand `name` (e.g. "stimuli", "study"), creating it when absent, so that
-/// verbs in different files can share a noun.
+/// Adds the noun subcommand `name` (e.g. "model"), which takes one of its verbs.
 CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description);
-/// The nouns shared by several verb files, with their one description.
-CLI::App& stimuli_noun(CLI::App& app);  // `stimuli`
-CLI::App& study_noun(CLI::App& app);    // `study`
 
-// One line per verb file; the list in main.cpp calls them in this order.
-void register_vehicle(CLI::App& app);        // vehicle.cpp: `vehicle`
-void register_navigate(CLI::App& app);       // navigate.cpp: `navigate`
-void register_stimuli(CLI::App& app);        // stimuli.cpp: `stimuli design`
-void register_stimuli_build(CLI::App& app);  // stimuli_build.cpp: `stimuli build|merge|analyse`
-void register_study(CLI::App& app);          // study.cpp: `study plan|import|labels`
-void register_study_site(CLI::App& app);     // study_site.cpp: `study site`
+// One line per verb file; the list in main.cpp calls them in this order. The `stimuli` and
+// `study` verbs are added to that noun, which main.cpp creates; the others to the app.
+void register_vehicle(CLI::App& app);            // vehicle.cpp: `vehicle`
+void register_navigate(CLI::App& app);           // navigate.cpp: `navigate`
+void register_stimuli(CLI::App& stimuli);        // stimuli.cpp: `stimuli design`
+void register_stimuli_build(CLI::App& stimuli);  // stimuli_build.cpp: `stimuli build|merge|analyse`
+void register_study(CLI::App& study);            // study.cpp: `study plan|import|labels`
+void register_study_site(CLI::App& study);       // study_site.cpp: `study site`
 void register_study_serve(
-    CLI::App& app);                   // study_serve.cpp: `study serve|status|participants|exclude`
+    CLI::App& study);                 // study_serve.cpp: `study serve|status|participants|exclude`
 void register_fit(CLI::App& app);     // fit.cpp: `fit`
 void register_model(CLI::App& app);   // model.cpp: `model predict|show`
 void register_render(CLI::App& app);  // render.cpp: `render`
-void register_simulate_raters(CLI::App& app);  // simulate_raters.cpp: `study simulate-raters`
-void register_study_power(CLI::App& app);      // study_power.cpp: `study power`
-void register_identify(CLI::App& app);         // identify.cpp: `identify`
-void register_simulate(CLI::App& app);         // simulate.cpp: `simulate`
-void register_reproduce(CLI::App& app);        // reproduce.cpp: `reproduce`
-void register_cluster(CLI::App& app);          // cluster.cpp: `cluster slurm|merge-identify`
+void register_simulate_raters(CLI::App& study);  // simulate_raters.cpp: `study simulate-raters`
+void register_study_power(CLI::App& study);      // study_power.cpp: `study power`
+void register_identify(CLI::App& app);           // identify.cpp: `identify`
+void register_simulate(CLI::App& app);           // simulate.cpp: `simulate`
+void register_reproduce(CLI::App& app);          // reproduce.cpp: `reproduce`
+void register_cluster(CLI::App& app);            // cluster.cpp: `cluster slurm|merge-identify`
 }  // namespace pdm::cli
