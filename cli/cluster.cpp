@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "options.h"
 #include "pdm/cluster/slurm.h"
 #include "verbs.h"
 
@@ -67,7 +68,7 @@ void register_slurm_stimuli(CLI::App& slurm) {
       "stimuli",
       "job array: one `pdm stimuli build --shard K/N` per task, then a merge job that verifies "
       "every video's hash and writes the manifest");
-  stimuli->add_option("set", s->set, "set folder holding manifest.json")->required();
+  add_set_argument(stimuli, s->set);
   stimuli->add_option("--scenario-dir", s->scenario_dir,
                       "scenario files for build and analyse (default: the embedded ones)");
   add_slurm_options(*stimuli, s->slurm, "stimuli build", "--size 480x270 --set duration=5");

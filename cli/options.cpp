@@ -31,6 +31,39 @@ std::string frame_size_text(const renderer::RenderSettings& settings) {
   return std::to_string(settings.width) + "x" + std::to_string(settings.height);
 }
 
+void RenderFlags::apply_to(renderer::RenderSettings& settings) const {
+  parse_frame_size(size, "--size", settings);
+  settings.msaa_samples = no_aa ? 1 : renderer::RenderSettings{}.msaa_samples;
+  settings.character = character;
+  settings.crf = crf;
+  settings.preset = preset;
+}
+
+void add_render_options(CLI::App* cmd, RenderFlags& flags) {
+  cmd->add_option("--size", flags.size, "size of each half, WIDTHxHEIGHT (even numbers)")
+      ->capture_default_str();
+  cmd->add_option("--character", flags.character,
+                  "character model (glTF/GLB/FBX); default: the project's own");
+  cmd->add_flag("--no-aa", flags.no_aa, "turn off 4x multisample anti-aliasing");
+  cmd->add_option("--crf", flags.crf, "x264 constant rate factor")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 51));
+  cmd->add_option("--preset", flags.preset, "x264 preset")->capture_default_str();
+}
+
+void add_set_argument(CLI::App* cmd, std::string& set) {
+  cmd->add_option("set", set, "set folder holding manifest.json")->required();
+}
+
+void add_database_option(CLI::App* cmd, std::string& db) {
+  cmd->add_option("--db", db, "study database")->capture_default_str();
+}
+
+void add_scenario_dir_option(CLI::App* cmd, std::string& dir) {
+  cmd->add_option("--scenario-dir", dir,
+                  "read <scenario>.toml from here instead of the built-in study scenarios");
+}
+
 void add_rater_panel_options(CLI::App* cmd, regression::RaterModel& raters) {
   CLI::Option_group* panel = cmd->add_option_group("rater panel", "the simulated raters");
   panel->option_defaults()->always_capture_default();

@@ -16,16 +16,12 @@ namespace {
 
 struct RenderArgs {
   pipeline::RenderJob job;
-  std::string size = frame_size_text(renderer::RenderSettings{});
+  RenderFlags render;
   std::string frames_dir;
-  std::string character;
-  bool no_aa = false;
 };
 
 void run_render(RenderArgs& a) {
-  parse_frame_size(a.size, "--size", a.job.settings);
-  a.job.settings.msaa_samples = a.no_aa ? 1 : renderer::RenderSettings{}.msaa_samples;
-  a.job.settings.character = a.character;
+  a.render.apply_to(a.job.settings);
   if (!a.frames_dir.empty()) a.job.frames_dir = a.frames_dir;
   const auto summary = pipeline::render_scenario_stimulus(a.job);
   std::printf("rendered %s: %zu frames (%.2f s) at %dx%d, reference left, question right\n",
@@ -43,16 +39,8 @@ void register_render(CLI::App& app) {
   cmd->add_option("scenario", job.scenario, "scenario file (.toml)")->required();
   cmd->add_option("--set", job.question_overrides,
                   "override for the question run, e.g. highlighted.pref_speed=2.0 (repeatable)");
-  cmd->add_option("--size", args->size, "size of each half, WIDTHxHEIGHT (even numbers)")
-      ->capture_default_str();
+  add_render_options(cmd, args->render);
   cmd->add_option("--frames", args->frames_dir, "also write every composite frame as PNG here");
-  cmd->add_option("--character", args->character,
-                  "character model (glTF/GLB/FBX); default: the project's own");
-  cmd->add_flag("--no-aa", args->no_aa, "turn off 4x multisample anti-aliasing");
-  cmd->add_option("--crf", job.settings.crf, "x264 constant rate factor")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 51));
-  cmd->add_option("--preset", job.settings.preset, "x264 preset")->capture_default_str();
   cmd->add_option("-o,--out", job.out, "output MP4")->required();
   cmd->callback([args] { run_render(*args); });
 }

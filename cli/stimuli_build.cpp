@@ -21,13 +21,9 @@ struct BuildArgs {
   std::string set;
   int jobs = 0;
   std::string shard;
-  std::string size = frame_size_text(renderer::RenderSettings{});
-  int crf = renderer::RenderSettings{}.crf;
-  std::string preset = renderer::RenderSettings{}.preset;
+  RenderFlags render;
   bool frames = false;
-  bool no_aa = false;
   bool quick = false;
-  std::string character;
   std::string scenario_dir;
   std::vector<std::string> sets;
 };
@@ -41,12 +37,12 @@ pipeline::StimulusBuildOptions options_from(const BuildArgs& a) {
     if (o.shard_index > o.shard_count)
       throw InputError("", 0, "--shard", "K must be at most N, got '" + a.shard + "'");
   }
-  // --quick: preview quality (480x270 per half, no anti-aliasing).
-  parse_frame_size(a.quick ? std::string("480x270") : a.size, "--size", o.settings);
-  o.settings.msaa_samples = (a.no_aa || a.quick) ? 1 : renderer::RenderSettings{}.msaa_samples;
-  o.settings.crf = a.crf;
-  o.settings.preset = a.preset;
-  o.settings.character = a.character;
+  RenderFlags render = a.render;
+  if (a.quick) {  // preview quality: 480x270 per half, no anti-aliasing
+    render.size = "480x270";
+    render.no_aa = true;
+  }
+  render.apply_to(o.settings);
   o.frames = a.frames;
   o.overrides = a.sets;
   if (!a.scenario_dir.empty()) o.scenario_dir = a.scenario_dir;
@@ -91,25 +87,16 @@ void register_stimuli_build(CLI::App& stimuli) {
   auto args = std::make_shared<BuildArgs>();
   auto* cmd = stimuli.add_subcommand(
       "build", "simulate and render every manifest entry (resumable, parallel, shardable)");
-  cmd->add_option("set", args->set, "set folder holding manifest.json")->required();
+  add_set_argument(cmd, args->set);
   cmd->add_option("--jobs,-j", args->jobs, "videos rendered at once (0 = number of cores)")
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
   cmd->add_option("--shard", args->shard,
                   "build only entries with index % N == K-1 (K/N, 1-based); then `stimuli merge`");
-  cmd->add_option("--size", args->size, "size of each half, WIDTHxHEIGHT (even numbers)")
-      ->capture_default_str();
-  cmd->add_option("--crf", args->crf, "x264 constant rate factor")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 51));
-  cmd->add_option("--preset", args->preset, "x264 preset")->capture_default_str();
-  cmd->add_flag("--frames", args->frames, "also write every frame as PNG under SET/frames/<id>/");
-  cmd->add_flag("--no-aa", args->no_aa, "turn off 4x multisample anti-aliasing");
+  add_render_options(cmd, args->render);
   cmd->add_flag("--quick", args->quick, "preview quality: 480x270 per half, no anti-aliasing");
-  cmd->add_option("--character", args->character,
-                  "character model (glTF/GLB/FBX); default: the project's own");
-  cmd->add_option("--scenario-dir", args->scenario_dir,
-                  "read <scenario>.toml from here instead of the built-in study scenarios");
+  cmd->add_flag("--frames", args->frames, "also write every frame as PNG under SET/frames/<id>/");
+  add_scenario_dir_option(cmd, args->scenario_dir);
   cmd->add_option("--set", args->sets,
                   "scenario override for every entry, e.g. duration=5 (repeatable; recorded)");
   cmd->callback([args] { run_build(*args); });
@@ -131,9 +118,8 @@ void register_stimuli_build(CLI::App& stimuli) {
   auto an = std::make_shared<AnalyseArgs>();
   auto* analyse = stimuli.add_subcommand(
       "analyse", "narrow-exit times vs PDM dominance, trajectory figures (SET/analysis/)");
-  analyse->add_option("set", an->set, "set folder holding manifest.json")->required();
-  analyse->add_option("--scenario-dir", an->scenario_dir,
-                      "read <scenario>.toml from here instead of the built-in study scenarios");
+  add_set_argument(analyse, an->set);
+  add_scenario_dir_option(analyse, an->scenario_dir);
   analyse->callback([an] {
     pipeline::AnalysisOptions o;
     if (!an->scenario_dir.empty()) o.scenario_dir = an->scenario_dir;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "options.h"
 #include "pdm/common/error.h"
 #include "pdm/common/text.h"
 #include "pdm/study/import.h"
@@ -137,7 +138,7 @@ void register_labels(CLI::App& study) {
   auto args = std::make_shared<LabelArgs>();
   auto* cmd = study.add_subcommand(
       "labels", "per-video dominance labels d (paper's formula) with 95% CI, alpha and ICC");
-  cmd->add_option("--db", args->db, "study database")->capture_default_str();
+  add_database_option(cmd, args->db);
   cmd->add_flag("--include-excluded", args->include_excluded,
                 "also use flagged assignments (rejected, duplicate, failed attention, incomplete)");
   cmd->add_option("-o,--out", args->out, "labels CSV")->capture_default_str();

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "options.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/common/text.h"
@@ -156,7 +157,7 @@ void register_status(CLI::App& study) {
   auto a = std::make_shared<StatusArgs>();
   auto* cmd = study.add_subcommand(
       "status", "progress: completions per slot, scenario and video; abandoned and flagged");
-  cmd->add_option("--db", a->db, "study database")->capture_default_str();
+  add_database_option(cmd, a->db);
   cmd->add_flag("--slots", a->slots, "also list every slot");
   cmd->callback([a] {
     std::fputs(study::format_progress(study::read_progress(a->db, now_utc()), a->slots).c_str(),
@@ -173,7 +174,7 @@ void register_participants(CLI::App& study) {
   auto* cmd = study.add_subcommand(
       "participants",
       "every participant id with status (completed, running, abandoned, flagged and why)");
-  cmd->add_option("--db", a->db, "study database")->capture_default_str();
+  add_database_option(cmd, a->db);
   cmd->add_option("--csv", a->csv, "also write the list as CSV (for approving and paying)");
   cmd->callback([a] {
     const study::StudyProgress p = study::read_progress(a->db, now_utc());
@@ -192,7 +193,7 @@ void register_exclude(CLI::App& study) {
   auto* cmd = study.add_subcommand(
       "exclude", "exclude a participant's answers from labels (kept in the database)");
   cmd->add_option("participant", a->participant, "participant id")->required();
-  cmd->add_option("--db", a->db, "study database")->capture_default_str();
+  add_database_option(cmd, a->db);
   cmd->add_option("--reason", a->reason, "why (shown by pdm study participants)");
   cmd->add_flag("--undo", a->undo, "remove the manual exclusion");
   cmd->callback([a] {
