@@ -57,63 +57,68 @@ void print_jobs(const cluster::SlurmJobs& jobs) {
                 jobs.array_script.c_str(), jobs.merge_script.c_str());
 }
 
+struct StimuliArgs {
+  SlurmArgs slurm;
+  std::string set;
+  std::string scenario_dir;
+};
+
+void run_stimuli(const StimuliArgs& s) {
+  std::optional<std::filesystem::path> scen;
+  if (!s.scenario_dir.empty()) scen = s.scenario_dir;
+  print_jobs(cluster::slurm_stimuli(s.set, resolved(s.slurm), scen));
+}
+
 void register_slurm_stimuli(CLI::App& slurm) {
-  struct StimuliArgs {
-    SlurmArgs slurm;
-    std::string set;
-    std::string scenario_dir;
-  };
-  auto s = std::make_shared<StimuliArgs>();
-  auto* stimuli = slurm.add_subcommand(
-      "stimuli",
+  auto [stimuli, s] = add_verb<StimuliArgs>(
+      slurm, "stimuli",
       "job array: one `pdm stimuli build --shard K/N` per task, then a merge job that verifies "
-      "every video's hash and writes the manifest");
-  add_set_argument(stimuli, s->set);
-  stimuli->add_option("--scenario-dir", s->scenario_dir,
+      "every video's hash and writes the manifest",
+      run_stimuli);
+  add_set_argument(stimuli, s.set);
+  stimuli->add_option("--scenario-dir", s.scenario_dir,
                       "scenario files for build and analyse (default: the embedded ones)");
-  add_slurm_options(*stimuli, s->slurm, "stimuli build", "--size 480x270 --set duration=5");
-  stimuli->callback([s] {
-    std::optional<std::filesystem::path> scen;
-    if (!s->scenario_dir.empty()) scen = s->scenario_dir;
-    print_jobs(cluster::slurm_stimuli(s->set, resolved(s->slurm), scen));
-  });
+  add_slurm_options(*stimuli, s.slurm, "stimuli build", "--size 480x270 --set duration=5");
+}
+
+struct IdentifyArgs {
+  SlurmArgs slurm;
+  std::vector<std::string> files;
+  std::string out;
+};
+
+void run_identify(const IdentifyArgs& i) {
+  cluster::SlurmOptions o = resolved(i.slurm);
+  if (o.tasks == 0) o.tasks = static_cast<int>(std::min<std::size_t>(i.files.size(), 1000));
+  std::vector<std::filesystem::path> files(i.files.begin(), i.files.end());
+  print_jobs(cluster::slurm_identify(files, i.out, o));
 }
 
 void register_slurm_identify(CLI::App& slurm) {
-  struct IdentifyArgs {
-    SlurmArgs slurm;
-    std::vector<std::string> files;
-    std::string out;
-  };
-  auto i = std::make_shared<IdentifyArgs>();
-  auto* identify = slurm.add_subcommand(
-      "identify",
+  auto [identify, i] = add_verb<IdentifyArgs>(
+      slurm, "identify",
       "job array: `pdm identify` per trajectory file into OUT/<name>/, then a merge job that "
-      "checks every output and writes OUT/index.csv");
-  identify->add_option("FILES", i->files, "trajectory files")->required();
-  identify->add_option("-o,--out", i->out, "output folder")->required();
-  i->slurm.options.tasks = 0;
-  add_slurm_options(*identify, i->slurm, "identify", "--format xy4 --dt 0.4");
+      "checks every output and writes OUT/index.csv",
+      run_identify);
+  identify->add_option("FILES", i.files, "trajectory files")->required();
+  identify->add_option("-o,--out", i.out, "output folder")->required();
+  i.slurm.options.tasks = 0;
+  add_slurm_options(*identify, i.slurm, "identify", "--format xy4 --dt 0.4");
   identify->get_option("--tasks")->description("array tasks (default: one per file)");
-  identify->callback([i] {
-    cluster::SlurmOptions o = resolved(i->slurm);
-    if (o.tasks == 0) o.tasks = static_cast<int>(std::min<std::size_t>(i->files.size(), 1000));
-    std::vector<std::filesystem::path> files(i->files.begin(), i->files.end());
-    print_jobs(cluster::slurm_identify(files, i->out, o));
-  });
+}
+
+void run_merge_identify(const std::string& merge_out) {
+  const auto m = cluster::merge_identify(merge_out);
+  std::printf("indexed %zu outputs (%zu pedestrians) in %s\n", m.outputs, m.pedestrians,
+              m.index.c_str());
 }
 
 void register_merge_identify(CLI::App& cluster) {
-  auto merge_out = std::make_shared<std::string>();
-  auto* merge = cluster.add_subcommand(
-      "merge-identify",
-      "check that every file of a `cluster slurm identify` batch has its outputs; write index.csv");
-  merge->add_option("out", *merge_out, "the batch's output folder")->required();
-  merge->callback([merge_out] {
-    const auto m = cluster::merge_identify(*merge_out);
-    std::printf("indexed %zu outputs (%zu pedestrians) in %s\n", m.outputs, m.pedestrians,
-                m.index.c_str());
-  });
+  auto [merge, merge_out] = add_verb<std::string>(
+      cluster, "merge-identify",
+      "check that every file of a `cluster slurm identify` batch has its outputs; write index.csv",
+      run_merge_identify);
+  merge->add_option("out", merge_out, "the batch's output folder")->required();
 }
 
 }  // namespace

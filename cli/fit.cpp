@@ -60,23 +60,23 @@ void run_fit(FitArgs& a) {
 }  // namespace
 
 void register_fit(CLI::App& app) {
-  auto a = std::make_shared<FitArgs>();
-  auto& job = a->job;
-  auto* cmd = app.add_subcommand(
-      "fit", "fit the PDM (d = D . x) to per-video labels; LOOCV, bootstrap, model.json, report");
+  auto [cmd, a] = add_verb<FitArgs>(
+      app, "fit",
+      "fit the PDM (d = D . x) to per-video labels; LOOCV, bootstrap, model.json, report", run_fit);
+  auto& job = a.job;
   auto* labels = cmd->add_option("--labels", job.labels_path, "labels CSV (pdm study labels)");
-  auto* db = cmd->add_option("--db", a->db,
+  auto* db = cmd->add_option("--db", a.db,
                              "study database (pdm study import): labels and ratings are computed "
                              "from it and written beside the report as labels.csv, ratings.csv");
   labels->excludes(db);
   db->excludes(labels);
-  cmd->add_option("--ratings", a->ratings,
+  cmd->add_option("--ratings", a.ratings,
                   "long ratings CSV participant,video,item,value (enables the rater bootstrap "
                   "and the rater/video error split)");
-  cmd->add_option("--form", a->form, "no_intercept (the paper's) | intercept | ridge")
+  cmd->add_option("--form", a.form, "no_intercept (the paper's) | intercept | ridge")
       ->capture_default_str();
   cmd->add_option("--lambda", job.options.lambda, "ridge penalty (form ridge only)");
-  cmd->add_option("--model", a->model,
+  cmd->add_option("--model", a.model,
                   "model written to model.json: ols (the paper's least squares on the labels) | "
                   "mixed (REML mixed model of per-rater d, random rater and video intercepts) | "
                   "ordinal (cumulative link mixed model of the answers); mixed and ordinal need "
@@ -88,9 +88,8 @@ void register_fit(CLI::App& app) {
   cmd->add_option("--bootstrap", job.bootstrap_replicates, "bootstrap replicates (0 = off)")
       ->capture_default_str();
   cmd->add_option("--seed", job.seed, "bootstrap seed")->capture_default_str();
-  cmd->add_option("-o,--out", a->out, "output folder (model.json, report.md/html, figures/)")
+  cmd->add_option("-o,--out", a.out, "output folder (model.json, report.md/html, figures/)")
       ->required();
-  cmd->callback([a] { run_fit(*a); });
 }
 
 }  // namespace pdm::cli

@@ -103,13 +103,11 @@ void run(IdentifyOptions& o) {
 }  // namespace
 
 void register_identify(CLI::App& app) {
-  auto o = std::make_shared<IdentifyOptions>();
-  auto* cmd = app.add_subcommand(
-      "identify",
-      "estimate each pedestrian's five motion parameters and dominance from trajectories");
-  add_input_options(cmd, *o);
-  add_estimator_options(cmd, *o);
-  cmd->callback([o] { run(*o); });
+  auto [cmd, o] = add_verb<IdentifyOptions>(
+      app, "identify",
+      "estimate each pedestrian's five motion parameters and dominance from trajectories", run);
+  add_input_options(cmd, o);
+  add_estimator_options(cmd, o);
 }
 
 }  // namespace pdm::cli

@@ -130,34 +130,35 @@ void write_outputs(const navigation::CrowdSummary& summary, const std::string& o
   std::printf("wrote %s/{runs.csv,complementarity.csv,figure.png,figure.svg}\n", out_dir.c_str());
 }
 
+void run_navigate(NavigateOptions& opt) {
+  opt.settings.update_every_s = parse_seconds(opt.update_every, "--update-every");
+  opt.settings.weighting.field_of_view_rad = opt.fov_deg * std::numbers::pi / 180.0;
+  const auto summary = navigation::run_crowd(opt.scenario, opt.settings,
+                                             navigation::identify_estimator(opt.settings.noise_m));
+  print_summary(summary, opt.settings);
+  print_complementarity(summary, opt.settings);
+  if (!opt.out_dir.empty()) write_outputs(summary, opt.out_dir);
+}
+
 }  // namespace
 
 void register_navigate(CLI::App& app) {
-  auto opt = std::make_shared<NavigateOptions>();
-  auto* cmd = app.add_subcommand(
-      "navigate",
+  auto [cmd, opt] = add_verb<NavigateOptions>(
+      app, "navigate",
       "robots with complementary dominance among a scenario's pedestrians: online dominance "
       "estimation from noisy tracks, complementary parameters every few seconds, social-navigation "
-      "metrics over seeded runs");
+      "metrics over seeded runs",
+      run_navigate);
   cmd->option_defaults()->always_capture_default();
-  cmd->add_option("scenario", opt->scenario,
+  cmd->add_option("scenario", opt.scenario,
                   "scenario file (e.g. scenarios/navigation/robot_crossing.toml)")
       ->required()
       ->check(CLI::ExistingFile);
-  add_run_options(*cmd, *opt);
-  add_planning_options(*cmd, *opt);
+  add_run_options(*cmd, opt);
+  add_planning_options(*cmd, opt);
   cmd->add_option(
-      "-o,--out", opt->out_dir,
+      "-o,--out", opt.out_dir,
       "write runs.csv, complementarity.csv and figure.png/.svg (first run) to this folder");
-  cmd->callback([opt] {
-    opt->settings.update_every_s = parse_seconds(opt->update_every, "--update-every");
-    opt->settings.weighting.field_of_view_rad = opt->fov_deg * std::numbers::pi / 180.0;
-    const auto summary = navigation::run_crowd(
-        opt->scenario, opt->settings, navigation::identify_estimator(opt->settings.noise_m));
-    print_summary(summary, opt->settings);
-    print_complementarity(summary, opt->settings);
-    if (!opt->out_dir.empty()) write_outputs(summary, opt->out_dir);
-  });
 }
 
 }  // namespace pdm::cli

@@ -32,17 +32,16 @@ void run_render(RenderArgs& a) {
 }  // namespace
 
 void register_render(CLI::App& app) {
-  auto args = std::make_shared<RenderArgs>();
-  auto& job = args->job;
-  auto* cmd = app.add_subcommand(
-      "render", "simulate a scenario's reference and question runs and render the stimulus MP4");
+  auto [cmd, args] = add_verb<RenderArgs>(
+      app, "render",
+      "simulate a scenario's reference and question runs and render the stimulus MP4", run_render);
+  auto& job = args.job;
   cmd->add_option("scenario", job.scenario, "scenario file (.toml)")->required();
   cmd->add_option("--set", job.question_overrides,
                   "override for the question run, e.g. highlighted.pref_speed=2.0 (repeatable)");
-  add_render_options(cmd, args->render);
-  cmd->add_option("--frames", args->frames_dir, "also write every composite frame as PNG here");
+  add_render_options(cmd, args.render);
+  cmd->add_option("--frames", args.frames_dir, "also write every composite frame as PNG here");
   cmd->add_option("-o,--out", job.out, "output MP4")->required();
-  cmd->callback([args] { run_render(*args); });
 }
 
 }  // namespace pdm::cli

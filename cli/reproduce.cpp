@@ -12,65 +12,71 @@
 
 namespace pdm::cli {
 
+namespace {
+
+struct Args {
+  std::string run = "run";
+  bool quick = false;
+  std::uint64_t seed = 1;
+  int jobs = 0;
+  std::vector<std::string> ratings;
+  std::string eth;
+  bool quiet = false;
+};
+
+void run_reproduce(const Args& a) {
+  pipeline::ReproduceOptions o;
+  o.run_dir = a.run;
+  o.quick = a.quick;
+  o.seed = a.seed;
+  o.jobs = a.jobs;
+  for (const auto& f : a.ratings)
+    o.ratings.emplace_back(f);
+  if (!a.eth.empty()) o.eth = a.eth;
+  o.progress = !a.quiet;
+  const pipeline::ReproduceSummary s = pipeline::run_reproduce(o);
+  int reused = 0, skipped = 0;
+  for (const auto& st : s.stages) {
+    reused += st.reused ? 1 : 0;
+    skipped += st.skipped ? 1 : 0;
+  }
+  std::printf("reproduce: %zu stages (%d reused from an earlier run, %d skipped)\n",
+              s.stages.size(), reused, skipped);
+  for (const auto& st : s.stages)
+    std::printf("  %-11s %s%s\n", st.name.c_str(),
+                st.reused ? "reused" : (st.skipped ? "skipped: " : "done: "),
+                st.reused ? "" : st.note.c_str());
+  std::printf("report: %s (and report.md beside it)\n", s.report_index.string().c_str());
+}
+
+}  // namespace
+
 void register_reproduce(CLI::App& app) {
-  struct Args {
-    std::string run = "run";
-    bool quick = false;
-    std::uint64_t seed = 1;
-    int jobs = 0;
-    std::vector<std::string> ratings;
-    std::string eth;
-    bool quiet = false;
-  };
-  auto a = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand(
-      "reproduce",
+  auto [cmd, a] = add_verb<Args>(
+      app, "reproduce",
       "the paper's study end to end: design and build the stimulus videos, study site, plan, "
       "ratings (synthetic panel unless --ratings), import, labels, PDM fit with LOOCV and "
       "bootstrap, narrow-exit and trajectory analyses, ETH identification, navigation and "
-      "vehicle demonstrations, and a report; an interrupted run resumes where it stopped");
-  cmd->add_option("-o,--output", a->run, "run folder (stages/, set/, site/, fit/, report/, ...)")
+      "vehicle demonstrations, and a report; an interrupted run resumes where it stopped",
+      run_reproduce);
+  cmd->add_option("-o,--output", a.run, "run folder (stages/, set/, site/, fit/, report/, ...)")
       ->capture_default_str();
-  cmd->add_flag("--quick", a->quick,
+  cmd->add_flag("--quick", a.quick,
                 "the same stages at small size (192x108 halves, 6 s clips, 200 bootstrap "
                 "replicates, 120 ETH frames, 2 navigation runs per scenario)");
-  cmd->add_option("--seed", a->seed, "seed of every seeded stage")->capture_default_str();
-  cmd->add_option("--jobs,-j", a->jobs, "videos rendered at once and worker threads (0 = cores)")
+  cmd->add_option("--seed", a.seed, "seed of every seeded stage")->capture_default_str();
+  cmd->add_option("--jobs,-j", a.jobs, "videos rendered at once and worker threads (0 = cores)")
       ->capture_default_str()
       ->check(CLI::Range(0, 256));
-  cmd->add_option("--ratings", a->ratings,
+  cmd->add_option("--ratings", a.ratings,
                   "real rating exports (MTurk batch results CSVs, site export JSON) instead of "
                   "the synthetic panel")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--eth", a->eth,
+  cmd->add_option("--eth", a.eth,
                   "ETH obsmat.txt for the identification stage (default: "
                   "../shared/data/trajectories/eth/obsmat.txt if present)")
       ->check(CLI::ExistingFile);
-  cmd->add_flag("-q,--quiet", a->quiet, "no progress output");
-  cmd->callback([a] {
-    pipeline::ReproduceOptions o;
-    o.run_dir = a->run;
-    o.quick = a->quick;
-    o.seed = a->seed;
-    o.jobs = a->jobs;
-    for (const auto& f : a->ratings)
-      o.ratings.emplace_back(f);
-    if (!a->eth.empty()) o.eth = a->eth;
-    o.progress = !a->quiet;
-    const pipeline::ReproduceSummary s = pipeline::run_reproduce(o);
-    int reused = 0, skipped = 0;
-    for (const auto& st : s.stages) {
-      reused += st.reused ? 1 : 0;
-      skipped += st.skipped ? 1 : 0;
-    }
-    std::printf("reproduce: %zu stages (%d reused from an earlier run, %d skipped)\n",
-                s.stages.size(), reused, skipped);
-    for (const auto& st : s.stages)
-      std::printf("  %-11s %s%s\n", st.name.c_str(),
-                  st.reused ? "reused" : (st.skipped ? "skipped: " : "done: "),
-                  st.reused ? "" : st.note.c_str());
-    std::printf("report: %s (and report.md beside it)\n", s.report_index.string().c_str());
-  });
+  cmd->add_flag("-q,--quiet", a.quiet, "no progress output");
 }
 
 }  // namespace pdm::cli

@@ -40,24 +40,22 @@ void simulate(const SimulateOptions& o) {
 }  // namespace
 
 void register_simulate(CLI::App& app) {
-  auto options = std::make_shared<SimulateOptions>();
-  auto* cmd = app.add_subcommand(
-      "simulate",
-      "run one scenario file until its highlighted agent arrives (+ grace) or the limit");
-  cmd->add_option("scenario", options->scenario, "scenario file (TOML, docs/scenarios.md)")
+  auto [cmd, options] = add_verb<SimulateOptions>(
+      app, "simulate",
+      "run one scenario file until its highlighted agent arrives (+ grace) or the limit", simulate);
+  cmd->add_option("scenario", options.scenario, "scenario file (TOML, docs/scenarios.md)")
       ->required();
-  cmd->add_option("--set", options->overrides,
+  cmd->add_option("--set", options.overrides,
                   "override key=value, e.g. highlighted.pref_speed=2.0, physics=box2d, "
                   "duration=20 (repeatable)");
-  cmd->add_option("--seed", options->seed, "crowd seed (default: the file's crowd_seed)");
-  cmd->add_option("--threads", options->threads, "simulator threads (results do not depend on it)")
+  cmd->add_option("--seed", options.seed, "crowd seed (default: the file's crowd_seed)");
+  cmd->add_option("--threads", options.threads, "simulator threads (results do not depend on it)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  cmd->add_option("-o,--output", options->output, "write trajectories to this CSV file");
-  cmd->add_option("--every", options->every, "record every n-th step in the CSV")
+  cmd->add_option("-o,--output", options.output, "write trajectories to this CSV file");
+  cmd->add_option("--every", options.every, "record every n-th step in the CSV")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  cmd->callback([options] { simulate(*options); });
 }
 
 }  // namespace pdm::cli

@@ -13,34 +13,40 @@
 
 namespace pdm::cli {
 
+namespace {
+
+struct Options {
+  std::string set, plan, truth = "paper", out;
+  std::uint64_t seed = 1;
+  regression::RaterModel raters;
+};
+
+void run_simulate_raters(const Options& o) {
+  const auto manifest = study::read_manifest(o.set);
+  const auto plan = study::read_plan(o.plan, manifest);
+  const pipeline::SyntheticBatch batch = pipeline::synthetic_mturk_batch(
+      manifest, plan, regression::load_model(o.truth), o.raters, o.seed);
+  write_file_atomic(o.out, batch.csv);
+  std::size_t videos = 0;
+  for (const auto& e : manifest.entries)
+    videos += e.role == study::VideoRole::question ? 1 : 0;
+  std::printf("simulated %zu participants (%d careless) over %zu videos, seed %llu -> %s\n",
+              batch.panel.participants.size(), batch.careless, videos,
+              static_cast<unsigned long long>(o.seed), o.out.c_str());
+}
+
+}  // namespace
+
 void register_simulate_raters(CLI::App& study) {
-  struct Options {
-    std::string set, plan, truth = "paper", out;
-    std::uint64_t seed = 1;
-    regression::RaterModel raters;
-  };
-  auto o = std::make_shared<Options>();
-  auto* cmd = study.add_subcommand(
-      "simulate-raters", "synthetic rater panel: an MTurk batch results CSV for a set and plan");
-  cmd->add_option("set", o->set, "stimulus set folder (or its manifest.json)")->required();
-  cmd->add_option("--plan", o->plan, "plan.csv (pdm study plan)")->required();
-  cmd->add_option("--truth", o->truth, "truth model: paper or a model.json")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "panel seed")->capture_default_str();
-  add_rater_panel_options(cmd, o->raters);
-  cmd->add_option("-o,--out", o->out, "batch results CSV to write")->required();
-  cmd->callback([o] {
-    const auto manifest = study::read_manifest(o->set);
-    const auto plan = study::read_plan(o->plan, manifest);
-    const pipeline::SyntheticBatch batch = pipeline::synthetic_mturk_batch(
-        manifest, plan, regression::load_model(o->truth), o->raters, o->seed);
-    write_file_atomic(o->out, batch.csv);
-    std::size_t videos = 0;
-    for (const auto& e : manifest.entries)
-      videos += e.role == study::VideoRole::question ? 1 : 0;
-    std::printf("simulated %zu participants (%d careless) over %zu videos, seed %llu -> %s\n",
-                batch.panel.participants.size(), batch.careless, videos,
-                static_cast<unsigned long long>(o->seed), o->out.c_str());
-  });
+  auto [cmd, o] = add_verb<Options>(
+      study, "simulate-raters",
+      "synthetic rater panel: an MTurk batch results CSV for a set and plan", run_simulate_raters);
+  cmd->add_option("set", o.set, "stimulus set folder (or its manifest.json)")->required();
+  cmd->add_option("--plan", o.plan, "plan.csv (pdm study plan)")->required();
+  cmd->add_option("--truth", o.truth, "truth model: paper or a model.json")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "panel seed")->capture_default_str();
+  add_rater_panel_options(cmd, o.raters);
+  cmd->add_option("-o,--out", o.out, "batch results CSV to write")->required();
 }
 
 }  // namespace pdm::cli

@@ -38,26 +38,25 @@ void run_design(DesignArgs& a) {
 }  // namespace
 
 void register_stimuli(CLI::App& stimuli) {
-  auto args = std::make_shared<DesignArgs>();
-  auto& job = args->job;
-  auto* cmd = stimuli.add_subcommand(
-      "design",
-      "draw the highlighted agent's five parameters per question video; write the manifest");
+  auto [cmd, args] = add_verb<DesignArgs>(
+      stimuli, "design",
+      "draw the highlighted agent's five parameters per question video; write the manifest",
+      run_design);
+  auto& job = args.job;
   cmd->add_option("--per-scenario", job.design.per_scenario, "question videos per scenario")
       ->capture_default_str()
       ->check(CLI::Range(1, 99));
   cmd->add_option("--seed", job.design.seed, "design seed")->capture_default_str();
-  cmd->add_option("--sampler", args->sampler, "uniform (as in the paper) or lhs (Latin hypercube)")
+  cmd->add_option("--sampler", args.sampler, "uniform (as in the paper) or lhs (Latin hypercube)")
       ->capture_default_str()
       ->check(CLI::IsMember({"uniform", "lhs"}));
-  cmd->add_option("--scenarios", args->scenarios, "comma-separated scenario names or files")
+  cmd->add_option("--scenarios", args.scenarios, "comma-separated scenario names or files")
       ->capture_default_str();
   cmd->add_option("--scenario-dir", job.scenario_dir,
                   "folder holding <name>.toml scenario files (default: the study scenarios "
                   "embedded in pdm)");
   cmd->add_option("-o,--out", job.out, "output set folder (manifest.json, manifest.csv)")
       ->required();
-  cmd->callback([args] { run_design(*args); });
 }
 
 }  // namespace pdm::cli

@@ -81,50 +81,52 @@ void run_build(const BuildArgs& a) {
                 s.shard_file.c_str(), a.set.c_str());
 }
 
+void run_merge(const std::string& merge_set) {
+  const auto s = pipeline::merge_stimuli(merge_set);
+  std::printf("merged %zu entries from %zu shard files into %s/manifest.json\n", s.entries,
+              s.shard_files, merge_set.c_str());
+}
+
+struct AnalyseArgs {
+  std::string set;
+  std::string scenario_dir;
+};
+
+void run_analyse(const AnalyseArgs& an) {
+  pipeline::AnalysisOptions o;
+  if (!an.scenario_dir.empty()) o.scenario_dir = an.scenario_dir;
+  print_analysis(pipeline::analyse_stimuli(an.set, o));
+}
+
 }  // namespace
 
 void register_stimuli_build(CLI::App& stimuli) {
-  auto args = std::make_shared<BuildArgs>();
-  auto* cmd = stimuli.add_subcommand(
-      "build", "simulate and render every manifest entry (resumable, parallel, shardable)");
-  add_set_argument(cmd, args->set);
-  cmd->add_option("--jobs,-j", args->jobs, "videos rendered at once (0 = number of cores)")
+  auto [cmd, args] = add_verb<BuildArgs>(
+      stimuli, "build", "simulate and render every manifest entry (resumable, parallel, shardable)",
+      run_build);
+  add_set_argument(cmd, args.set);
+  cmd->add_option("--jobs,-j", args.jobs, "videos rendered at once (0 = number of cores)")
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
-  cmd->add_option("--shard", args->shard,
+  cmd->add_option("--shard", args.shard,
                   "build only entries with index % N == K-1 (K/N, 1-based); then `stimuli merge`");
-  add_render_options(cmd, args->render);
-  cmd->add_flag("--quick", args->quick, "preview quality: 480x270 per half, no anti-aliasing");
-  cmd->add_flag("--frames", args->frames, "also write every frame as PNG under SET/frames/<id>/");
-  add_scenario_dir_option(cmd, args->scenario_dir);
-  cmd->add_option("--set", args->sets,
+  add_render_options(cmd, args.render);
+  cmd->add_flag("--quick", args.quick, "preview quality: 480x270 per half, no anti-aliasing");
+  cmd->add_flag("--frames", args.frames, "also write every frame as PNG under SET/frames/<id>/");
+  add_scenario_dir_option(cmd, args.scenario_dir);
+  cmd->add_option("--set", args.sets,
                   "scenario override for every entry, e.g. duration=5 (repeatable; recorded)");
-  cmd->callback([args] { run_build(*args); });
 
-  auto merge_set = std::make_shared<std::string>();
-  auto* merge = stimuli.add_subcommand(
-      "merge", "verify every entry's video hash from the shard records; write the manifest");
-  merge->add_option("set", *merge_set, "set folder holding manifest.json and shards/")->required();
-  merge->callback([merge_set] {
-    const auto s = pipeline::merge_stimuli(*merge_set);
-    std::printf("merged %zu entries from %zu shard files into %s/manifest.json\n", s.entries,
-                s.shard_files, merge_set->c_str());
-  });
+  auto [merge, merge_set] = add_verb<std::string>(
+      stimuli, "merge",
+      "verify every entry's video hash from the shard records; write the manifest", run_merge);
+  merge->add_option("set", merge_set, "set folder holding manifest.json and shards/")->required();
 
-  struct AnalyseArgs {
-    std::string set;
-    std::string scenario_dir;
-  };
-  auto an = std::make_shared<AnalyseArgs>();
-  auto* analyse = stimuli.add_subcommand(
-      "analyse", "narrow-exit times vs PDM dominance, trajectory figures (SET/analysis/)");
-  add_set_argument(analyse, an->set);
-  add_scenario_dir_option(analyse, an->scenario_dir);
-  analyse->callback([an] {
-    pipeline::AnalysisOptions o;
-    if (!an->scenario_dir.empty()) o.scenario_dir = an->scenario_dir;
-    print_analysis(pipeline::analyse_stimuli(an->set, o));
-  });
+  auto [analyse, an] = add_verb<AnalyseArgs>(
+      stimuli, "analyse", "narrow-exit times vs PDM dominance, trajectory figures (SET/analysis/)",
+      run_analyse);
+  add_set_argument(analyse, an.set);
+  add_scenario_dir_option(analyse, an.scenario_dir);
 }
 
 }  // namespace pdm::cli

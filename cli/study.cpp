@@ -42,21 +42,20 @@ void run_plan(const PlanArgs& a) {
 }
 
 void register_plan(CLI::App& study) {
-  auto args = std::make_shared<PlanArgs>();
-  auto* cmd = study.add_subcommand(
-      "plan", "assign each participant slot one scenario and a balanced set of its videos");
-  cmd->add_option("set", args->set, "stimulus set folder (manifest.json) or manifest file")
+  auto [cmd, args] = add_verb<PlanArgs>(
+      study, "plan", "assign each participant slot one scenario and a balanced set of its videos",
+      run_plan);
+  cmd->add_option("set", args.set, "stimulus set folder (manifest.json) or manifest file")
       ->required();
-  cmd->add_option("--participants", args->participants, "participant slots")
+  cmd->add_option("--participants", args.participants, "participant slots")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--per-participant", args->per_participant, "question videos per slot")
+  cmd->add_option("--per-participant", args.per_participant, "question videos per slot")
       ->capture_default_str()
       ->check(CLI::Range(1, 99));
-  cmd->add_option("--seed", args->seed, "seed for blocks and presentation order")
+  cmd->add_option("--seed", args.seed, "seed for blocks and presentation order")
       ->capture_default_str();
-  cmd->add_option("-o,--out", args->out, "plan CSV")->capture_default_str();
-  cmd->callback([args] { run_plan(*args); });
+  cmd->add_option("-o,--out", args.out, "plan CSV")->capture_default_str();
 }
 
 struct ImportArgs {
@@ -83,19 +82,18 @@ void run_import(const ImportArgs& a) {
 }
 
 void register_import(CLI::App& study) {
-  auto args = std::make_shared<ImportArgs>();
-  auto* cmd = study.add_subcommand(
-      "import",
+  auto [cmd, args] = add_verb<ImportArgs>(
+      study, "import",
       "import MTurk batch results CSVs and study-site exports into the study database; flags "
-      "rejected, duplicate-worker, failed-attention and incomplete assignments");
-  cmd->add_option("files", args->files, "batch results CSVs and/or site export JSON files");
-  cmd->add_option("--db", args->db, "study database (SQLite; created when absent)")
+      "rejected, duplicate-worker, failed-attention and incomplete assignments",
+      run_import);
+  cmd->add_option("files", args.files, "batch results CSVs and/or site export JSON files");
+  cmd->add_option("--db", args.db, "study database (SQLite; created when absent)")
       ->capture_default_str();
-  cmd->add_option("--set", args->set, "stimulus set folder or manifest to store and check against");
-  cmd->add_option("--plan", args->plan, "plan.csv to store and check slots/videos against");
-  cmd->add_option("--rules", args->rules,
+  cmd->add_option("--set", args.set, "stimulus set folder or manifest to store and check against");
+  cmd->add_option("--plan", args.plan, "plan.csv to store and check slots/videos against");
+  cmd->add_option("--rules", args.rules,
                   "exclusion rules (TOML: too fast, not watched, straight-lining) to store");
-  cmd->callback([args] { run_import(*args); });
 }
 
 struct LabelArgs {
@@ -135,18 +133,17 @@ void run_labels(const LabelArgs& a) {
 }
 
 void register_labels(CLI::App& study) {
-  auto args = std::make_shared<LabelArgs>();
-  auto* cmd = study.add_subcommand(
-      "labels", "per-video dominance labels d (paper's formula) with 95% CI, alpha and ICC");
-  add_database_option(cmd, args->db);
-  cmd->add_flag("--include-excluded", args->include_excluded,
+  auto [cmd, args] = add_verb<LabelArgs>(
+      study, "labels", "per-video dominance labels d (paper's formula) with 95% CI, alpha and ICC",
+      run_labels);
+  add_database_option(cmd, args.db);
+  cmd->add_flag("--include-excluded", args.include_excluded,
                 "also use flagged assignments (rejected, duplicate, failed attention, incomplete)");
-  cmd->add_option("-o,--out", args->out, "labels CSV")->capture_default_str();
-  cmd->add_option("--ratings", args->ratings,
+  cmd->add_option("-o,--out", args.out, "labels CSV")->capture_default_str();
+  cmd->add_option("--ratings", args.ratings,
                   "also write the ratings in long form (participant,video,item,value)");
-  cmd->add_option("--rules", args->rules,
+  cmd->add_option("--rules", args.rules,
                   "exclusion rules file (TOML; stored in the database and applied from then on)");
-  cmd->callback([args] { run_labels(*args); });
 }
 
 }  // namespace

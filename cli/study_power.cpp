@@ -107,37 +107,36 @@ void run_power(PowerArgs& a) {
 }  // namespace
 
 void register_study_power(CLI::App& study) {
-  auto a = std::make_shared<PowerArgs>();
-  auto* cmd = study.add_subcommand(
-      "power", "plan a study's size: expected interval widths and LOOCV MAE by simulation");
-  cmd->add_option("--participants", a->participants, "participant counts (comma-separated)")
+  auto [cmd, a] = add_verb<PowerArgs>(
+      study, "power", "plan a study's size: expected interval widths and LOOCV MAE by simulation",
+      run_power);
+  cmd->add_option("--participants", a.participants, "participant counts (comma-separated)")
       ->capture_default_str();
-  cmd->add_option("--videos-per-scenario", a->videos, "videos per scenario (comma-separated)")
+  cmd->add_option("--videos-per-scenario", a.videos, "videos per scenario (comma-separated)")
       ->capture_default_str();
-  cmd->add_option("--per-participant", a->job.options.per_participant,
+  cmd->add_option("--per-participant", a.job.options.per_participant,
                   "question videos per participant")
       ->capture_default_str()
       ->check(CLI::Range(1, 99));
-  cmd->add_option("--studies", a->job.options.studies, "simulated studies per grid cell")
+  cmd->add_option("--studies", a.job.options.studies, "simulated studies per grid cell")
       ->capture_default_str()
       ->check(CLI::Range(2, 100000));
-  cmd->add_option("--truth", a->job.truth_name, "truth model: paper or a model.json")
+  cmd->add_option("--truth", a.job.truth_name, "truth model: paper or a model.json")
       ->capture_default_str();
-  cmd->add_option("--model", a->model, "ols (the paper's fit) | mixed (LMM; much slower)")
+  cmd->add_option("--model", a.model, "ols (the paper's fit) | mixed (LMM; much slower)")
       ->capture_default_str();
-  cmd->add_option("--form", a->form, "no_intercept | intercept")->capture_default_str();
-  add_rater_panel_options(cmd, a->job.options.raters);
-  cmd->add_option("--seed", a->job.options.seed, "seed of the simulated studies")
+  cmd->add_option("--form", a.form, "no_intercept | intercept")->capture_default_str();
+  add_rater_panel_options(cmd, a.job.options.raters);
+  cmd->add_option("--seed", a.job.options.seed, "seed of the simulated studies")
       ->capture_default_str();
-  cmd->add_option("--jobs", a->jobs, "worker threads (0 = cores; results do not depend on it)")
+  cmd->add_option("--jobs", a.jobs, "worker threads (0 = cores; results do not depend on it)")
       ->capture_default_str();
-  cmd->add_option("--target", a->targets,
+  cmd->add_option("--target", a.targets,
                   "KEY=WIDTH, e.g. planning_horizon=0.1: print the smallest participant count "
                   "whose expected 95 % interval width is at most WIDTH (repeatable)");
-  cmd->add_option("-o,--out", a->job.out, "output folder (power.csv, power.md/html, figures/)")
+  cmd->add_option("-o,--out", a.job.out, "output folder (power.csv, power.md/html, figures/)")
       ->capture_default_str();
-  cmd->add_flag("-q,--quiet", a->quiet, "no progress output");
-  cmd->callback([a] { run_power(*a); });
+  cmd->add_flag("-q,--quiet", a.quiet, "no progress output");
 }
 
 }  // namespace pdm::cli

@@ -108,24 +108,24 @@ void run_serve(const ServeArgs& a) {
 }
 
 void register_serve(CLI::App& study) {
-  auto a = std::make_shared<ServeArgs>();
-  auto* cmd = study.add_subcommand(
-      "serve", "run the study: serve the site, assign plan slots live, store answers in the DB");
-  cmd->add_option("set", a->set, "stimulus set folder (manifest.json and videos)")->required();
-  cmd->add_option("--plan", a->plan, "plan.csv")->required();
-  cmd->add_option("--db", a->db, "study database (created when absent)")->capture_default_str();
-  cmd->add_option("--port", a->port, "TCP port (0: any free port)")
+  auto [cmd, a] = add_verb<ServeArgs>(
+      study, "serve",
+      "run the study: serve the site, assign plan slots live, store answers in the DB", run_serve);
+  cmd->add_option("set", a.set, "stimulus set folder (manifest.json and videos)")->required();
+  cmd->add_option("--plan", a.plan, "plan.csv")->required();
+  cmd->add_option("--db", a.db, "study database (created when absent)")->capture_default_str();
+  cmd->add_option("--port", a.port, "TCP port (0: any free port)")
       ->capture_default_str()
       ->check(CLI::Range(0, 65535));
-  cmd->add_option("--bind", a->bind, "address to listen on (keep 127.0.0.1 behind a TLS proxy)")
+  cmd->add_option("--bind", a.bind, "address to listen on (keep 127.0.0.1 behind a TLS proxy)")
       ->capture_default_str();
-  cmd->add_option("--timeout", a->timeout,
+  cmd->add_option("--timeout", a.timeout,
                   "a slot not completed within this returns to the pool (minutes, or 90m, 5s, 2h)")
       ->capture_default_str();
-  cmd->add_option("--admin-token-file", a->admin_token_file,
+  cmd->add_option("--admin-token-file", a.admin_token_file,
                   "file holding the admin token (default: a new one in DB.admin-token)");
-  cmd->add_option("--site", a->site, "built site folder (built there from SET and PLAN if absent)");
-  cmd->add_option("--prolific-code", a->prolific_code,
+  cmd->add_option("--site", a.site, "built site folder (built there from SET and PLAN if absent)");
+  cmd->add_option("--prolific-code", a.prolific_code,
                   "Prolific completion code (kept on the server, used in the redirect)")
       ->check([](const std::string& s) {
         for (char c : s)
@@ -133,19 +133,18 @@ void register_serve(CLI::App& study) {
             return std::string("letters and digits only");
         return s.size() > 32 ? std::string("at most 32 characters") : std::string();
       });
-  cmd->add_option("--lab-id-pattern", a->lab_id_pattern,
+  cmd->add_option("--lab-id-pattern", a.lab_id_pattern,
                   "regex lab participant ids must match (default [A-Za-z0-9][A-Za-z0-9_-]{0,31})");
-  cmd->add_option("--rate-limit", a->rate_limit, "API requests per minute per client (0: off)")
+  cmd->add_option("--rate-limit", a.rate_limit, "API requests per minute per client (0: off)")
       ->capture_default_str()
       ->check(CLI::Range(0, 10000000));
-  cmd->add_option("--threads", a->threads,
+  cmd->add_option("--threads", a.threads,
                   "request threads (each open connection holds one while it is kept alive)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
-  cmd->add_flag("--trust-proxy", a->trust_proxy,
+  cmd->add_flag("--trust-proxy", a.trust_proxy,
                 "rate-limit by X-Forwarded-For (only behind your own reverse proxy)");
-  cmd->add_option("--port-file", a->port_file, "write the bound port here once listening");
-  cmd->callback([a] { run_serve(*a); });
+  cmd->add_option("--port-file", a.port_file, "write the bound port here once listening");
 }
 
 struct StatusArgs {
@@ -153,34 +152,36 @@ struct StatusArgs {
   bool slots = false;
 };
 
+void run_status(const StatusArgs& a) {
+  std::fputs(study::format_progress(study::read_progress(a.db, now_utc()), a.slots).c_str(),
+             stdout);
+}
+
 void register_status(CLI::App& study) {
-  auto a = std::make_shared<StatusArgs>();
-  auto* cmd = study.add_subcommand(
-      "status", "progress: completions per slot, scenario and video; abandoned and flagged");
-  add_database_option(cmd, a->db);
-  cmd->add_flag("--slots", a->slots, "also list every slot");
-  cmd->callback([a] {
-    std::fputs(study::format_progress(study::read_progress(a->db, now_utc()), a->slots).c_str(),
-               stdout);
-  });
+  auto [cmd, a] = add_verb<StatusArgs>(
+      study, "status", "progress: completions per slot, scenario and video; abandoned and flagged",
+      run_status);
+  add_database_option(cmd, a.db);
+  cmd->add_flag("--slots", a.slots, "also list every slot");
 }
 
 struct ParticipantsArgs {
   std::string db = "study.db", csv;
 };
 
+void run_participants(const ParticipantsArgs& a) {
+  const study::StudyProgress p = study::read_progress(a.db, now_utc());
+  std::fputs(study::format_participants(p).c_str(), stdout);
+  if (!a.csv.empty()) write_file_atomic(a.csv, study::participants_csv(p));
+}
+
 void register_participants(CLI::App& study) {
-  auto a = std::make_shared<ParticipantsArgs>();
-  auto* cmd = study.add_subcommand(
-      "participants",
-      "every participant id with status (completed, running, abandoned, flagged and why)");
-  add_database_option(cmd, a->db);
-  cmd->add_option("--csv", a->csv, "also write the list as CSV (for approving and paying)");
-  cmd->callback([a] {
-    const study::StudyProgress p = study::read_progress(a->db, now_utc());
-    std::fputs(study::format_participants(p).c_str(), stdout);
-    if (!a->csv.empty()) write_file_atomic(a->csv, study::participants_csv(p));
-  });
+  auto [cmd, a] = add_verb<ParticipantsArgs>(
+      study, "participants",
+      "every participant id with status (completed, running, abandoned, flagged and why)",
+      run_participants);
+  add_database_option(cmd, a.db);
+  cmd->add_option("--csv", a.csv, "also write the list as CSV (for approving and paying)");
 }
 
 struct ExcludeArgs {
@@ -188,23 +189,24 @@ struct ExcludeArgs {
   bool undo = false;
 };
 
+void run_exclude(const ExcludeArgs& a) {
+  if (!a.undo && trim(a.reason).empty())
+    throw InputError("", 0, "--reason", "required (or --undo)");
+  const int n =
+      study::exclude_participant(a.db, a.participant, a.undo ? "" : std::string(trim(a.reason)));
+  std::printf("%s %s (%d assignment%s)\n",
+              a.undo ? "included again:" : "excluded:", a.participant.c_str(), n,
+              n == 1 ? "" : "s");
+}
+
 void register_exclude(CLI::App& study) {
-  auto a = std::make_shared<ExcludeArgs>();
-  auto* cmd = study.add_subcommand(
-      "exclude", "exclude a participant's answers from labels (kept in the database)");
-  cmd->add_option("participant", a->participant, "participant id")->required();
-  add_database_option(cmd, a->db);
-  cmd->add_option("--reason", a->reason, "why (shown by pdm study participants)");
-  cmd->add_flag("--undo", a->undo, "remove the manual exclusion");
-  cmd->callback([a] {
-    if (!a->undo && trim(a->reason).empty())
-      throw InputError("", 0, "--reason", "required (or --undo)");
-    const int n = study::exclude_participant(a->db, a->participant,
-                                             a->undo ? "" : std::string(trim(a->reason)));
-    std::printf("%s %s (%d assignment%s)\n",
-                a->undo ? "included again:" : "excluded:", a->participant.c_str(), n,
-                n == 1 ? "" : "s");
-  });
+  auto [cmd, a] = add_verb<ExcludeArgs>(
+      study, "exclude", "exclude a participant's answers from labels (kept in the database)",
+      run_exclude);
+  cmd->add_option("participant", a.participant, "participant id")->required();
+  add_database_option(cmd, a.db);
+  cmd->add_option("--reason", a.reason, "why (shown by pdm study participants)");
+  cmd->add_flag("--undo", a.undo, "remove the manual exclusion");
 }
 
 }  // namespace

@@ -54,44 +54,43 @@ void run_site(const SiteArgs& a) {
 }  // namespace
 
 void register_study_site(CLI::App& study) {
-  auto args = std::make_shared<SiteArgs>();
-  auto* cmd = study.add_subcommand(
-      "site",
+  auto [cmd, args] = add_verb<SiteArgs>(
+      study, "site",
       "build the static jsPsych study site (index.html, lib/, media/, study.json, mturk/) from a "
-      "stimulus set and a plan; runs on MTurk, Prolific or in the lab with no CDN");
-  cmd->add_option("set", args->set_dir, "stimulus set folder (manifest.json and videos)")
+      "stimulus set and a plan; runs on MTurk, Prolific or in the lab with no CDN",
+      run_site);
+  cmd->add_option("set", args.set_dir, "stimulus set folder (manifest.json and videos)")
       ->required();
-  cmd->add_option("--plan", args->plan, "study plan CSV (slot,scenario,videos)")->required();
-  cmd->add_option("-o,--output", args->out, "site folder to write (an older site is replaced)")
+  cmd->add_option("--plan", args.plan, "study plan CSV (slot,scenario,videos)")->required();
+  cmd->add_option("-o,--output", args.out, "site folder to write (an older site is replaced)")
       ->required();
-  cmd->add_option("--mode-default", args->mode_default,
+  cmd->add_option("--mode-default", args.mode_default,
                   "mode when the URL names none: mturk, prolific or local")
       ->check(CLI::IsMember({"mturk", "prolific", "local"}))
       ->capture_default_str();
-  cmd->add_option("--prolific-code", args->prolific_code,
+  cmd->add_option("--prolific-code", args.prolific_code,
                   "Prolific completion code (redirect to app.prolific.com ...?cc=CODE)");
-  cmd->add_option("--attention", args->attention,
+  cmd->add_option("--attention", args.attention,
                   "attention check as \"text|expected answer\" (answer 1-5 or a scale label: "
                   "asked as a Likert row; otherwise a text field); default: choose \"Agree\"");
-  cmd->add_option("--data-url", args->data_url,
+  cmd->add_option("--data-url", args.data_url,
                   "static Prolific mode: POST the site export JSON here before the redirect "
                   "(https); not needed with `pdm study serve`");
-  cmd->add_option("--site-url", args->site_url,
+  cmd->add_option("--site-url", args.site_url,
                   "public https address of index.html, used in mturk/layout.html and "
                   "mturk/external_question.xml (default: a placeholder)");
-  cmd->add_option("--consent", args->consent, "HTML fragment file for the consent page");
-  cmd->add_option("--instructions", args->instructions,
+  cmd->add_option("--consent", args.consent, "HTML fragment file for the consent page");
+  cmd->add_option("--instructions", args.instructions,
                   "HTML fragment file for the instructions page after consent (default: "
                   "pdmkit's explanation of the reference and question views)");
-  cmd->add_option("--practice", args->practice,
+  cmd->add_option("--practice", args.practice,
                   "question video id of the set shown once as a practice screen (not stored)");
-  cmd->add_option("--title", args->title, "page title")->capture_default_str();
-  cmd->add_option("--web-dir", args->web_dir,
+  cmd->add_option("--title", args.title, "page title")->capture_default_str();
+  cmd->add_option("--web-dir", args.web_dir,
                   "pdmkit's web/ folder with site/ and node_modules/ (default: $PDM_WEB_DIR, "
                   "then the source tree's web/)");
-  cmd->add_flag("--copy-media", args->copy_media,
+  cmd->add_flag("--copy-media", args.copy_media,
                 "copy the videos instead of hard-linking them when possible");
-  cmd->callback([args] { run_site(*args); });
 }
 
 }  // namespace pdm::cli

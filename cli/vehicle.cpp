@@ -56,37 +56,38 @@ void print_report(const navigation::VehicleReport& report,
       navigation::crossing_results_table(report.sweep).c_str());
 }
 
+void run_vehicle(VehicleOptions& opt) {
+  opt.planner.crossing_rule = !opt.no_crossing_rule;
+  const auto report = navigation::run_vehicle_report(opt.scenario, opt.planner, opt.sweep);
+  print_report(report, opt.planner);
+  if (!opt.csv.empty()) {
+    write_file_atomic(opt.csv, navigation::crossing_results_csv(report.sweep));
+    std::printf("wrote %s\n", opt.csv.c_str());
+  }
+  if (!opt.figure.empty()) {
+    report::write_crossing_figure(report, opt.figure);
+    std::printf("wrote %s.png and %s.svg\n", opt.figure.c_str(), opt.figure.c_str());
+  }
+}
+
 }  // namespace
 
 void register_vehicle(CLI::App& app) {
-  auto opt = std::make_shared<VehicleOptions>();
-  auto* cmd = app.add_subcommand(
-      "vehicle",
+  auto [cmd, opt] = add_verb<VehicleOptions>(
+      app, "vehicle",
       "autonomous vehicle at a pedestrian crossing: AutonoVi-style sampling planner with the "
       "dominance-aware proximity cost C_ped*exp(-s*d_i - |p_i - p_v|); runs the dominant and the "
-      "submissive crossing cases and a sweep over s");
+      "submissive crossing cases and a sweep over s",
+      run_vehicle);
   cmd->option_defaults()->always_capture_default();
-  cmd->add_option("scenario", opt->scenario,
+  cmd->add_option("scenario", opt.scenario,
                   "crossing file (docs/navigation.md); default: the built-in copy of "
                   "scenarios/navigation/vehicle_crossing.toml")
       ->check(CLI::ExistingFile);
-  add_planner_options(*cmd, *opt);
-  cmd->add_option("--csv", opt->csv, "also write the sweep as CSV to this file");
-  cmd->add_option("--figure", opt->figure,
+  add_planner_options(*cmd, opt);
+  cmd->add_option("--csv", opt.csv, "also write the sweep as CSV to this file");
+  cmd->add_option("--figure", opt.figure,
                   "write the two cases at --s as a top-down figure: STEM.png and STEM.svg");
-  cmd->callback([opt] {
-    opt->planner.crossing_rule = !opt->no_crossing_rule;
-    const auto report = navigation::run_vehicle_report(opt->scenario, opt->planner, opt->sweep);
-    print_report(report, opt->planner);
-    if (!opt->csv.empty()) {
-      write_file_atomic(opt->csv, navigation::crossing_results_csv(report.sweep));
-      std::printf("wrote %s\n", opt->csv.c_str());
-    }
-    if (!opt->figure.empty()) {
-      report::write_crossing_figure(report, opt->figure);
-      std::printf("wrote %s.png and %s.svg\n", opt->figure.c_str(), opt->figure.c_str());
-    }
-  });
 }
 
 }  // namespace pdm::cli

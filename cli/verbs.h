@@ -5,12 +5,31 @@
 // pdm::InputError (bad input) or pdm::RuntimeError and reported by main() as one line with exit
 // status 1.
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <string>
 
 namespace pdm::cli {
 
 /// Adds the noun subcommand `name` (e.g. "model"), which takes one of its verbs.
 CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description);
+
+/// A verb being declared: its subcommand, to add options to, and the value they bind to.
+template <typename Options>
+struct Verb {
+  CLI::App* cmd;
+  Options& options;
+};
+
+/// Adds the verb `name` to `parent` with a fresh Options value for its options to bind to; once
+/// the command line is parsed, CLI11 calls run(options).
+template <typename Options, typename Run>
+Verb<Options> add_verb(CLI::App& parent, const std::string& name, const std::string& description,
+                       Run run) {
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = parent.add_subcommand(name, description);
+  cmd->callback([options, run] { run(*options); });
+  return {cmd, *options};
+}
 
 // One line per verb file; the list in main.cpp calls them in this order. The `stimuli` and
 // `study` verbs are added to that noun, which main.cpp creates; the others to the app.
