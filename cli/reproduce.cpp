@@ -14,7 +14,7 @@ namespace pdm::cli {
 
 namespace {
 
-struct Args {
+struct ReproduceArgs {
   std::string run = "run";
   bool quick = false;
   std::uint64_t seed = 1;
@@ -24,7 +24,7 @@ struct Args {
   bool quiet = false;
 };
 
-void run_reproduce(const Args& a) {
+void run_reproduce(const ReproduceArgs& a) {
   pipeline::ReproduceOptions o;
   o.run_dir = a.run;
   o.quick = a.quick;
@@ -52,7 +52,7 @@ void run_reproduce(const Args& a) {
 }  // namespace
 
 void register_reproduce(CLI::App& app) {
-  auto [cmd, a] = add_verb<Args>(
+  auto [cmd, a] = add_verb<ReproduceArgs>(
       app, "reproduce",
       "the paper's study end to end: design and build the stimulus videos, study site, plan, "
       "ratings (synthetic panel unless --ratings), import, labels, PDM fit with LOOCV and "

@@ -15,13 +15,13 @@ namespace pdm::cli {
 
 namespace {
 
-struct Options {
+struct RaterPanelArgs {
   std::string set, plan, truth = "paper", out;
   std::uint64_t seed = 1;
   regression::RaterModel raters;
 };
 
-void run_simulate_raters(const Options& o) {
+void run_simulate_raters(const RaterPanelArgs& o) {
   const auto manifest = study::read_manifest(o.set);
   const auto plan = study::read_plan(o.plan, manifest);
   const pipeline::SyntheticBatch batch = pipeline::synthetic_mturk_batch(
@@ -38,7 +38,7 @@ void run_simulate_raters(const Options& o) {
 }  // namespace
 
 void register_simulate_raters(CLI::App& study) {
-  auto [cmd, o] = add_verb<Options>(
+  auto [cmd, o] = add_verb<RaterPanelArgs>(
       study, "simulate-raters",
       "synthetic rater panel: an MTurk batch results CSV for a set and plan", run_simulate_raters);
   cmd->add_option("set", o.set, "stimulus set folder (or its manifest.json)")->required();
