@@ -14,22 +14,18 @@ namespace pdm::cli {
 
 namespace {
 
+/// The run's options, with the paths as the command line gives them (defaults: the options').
 struct ReproduceArgs {
-  std::string run = "run";
-  bool quick = false;
-  std::uint64_t seed = 1;
-  int jobs = 0;
+  pipeline::ReproduceOptions options;
+  std::string run = options.run_dir.string();
   std::vector<std::string> ratings;
   std::string eth;
   bool quiet = false;
 };
 
 void run_reproduce(const ReproduceArgs& a) {
-  pipeline::ReproduceOptions o;
+  pipeline::ReproduceOptions o = a.options;
   o.run_dir = a.run;
-  o.quick = a.quick;
-  o.seed = a.seed;
-  o.jobs = a.jobs;
   for (const auto& f : a.ratings)
     o.ratings.emplace_back(f);
   if (!a.eth.empty()) o.eth = a.eth;
@@ -61,11 +57,12 @@ void register_reproduce(CLI::App& app) {
       run_reproduce);
   cmd->add_option("-o,--output", a.run, "run folder (stages/, set/, site/, fit/, report/, ...)")
       ->capture_default_str();
-  cmd->add_flag("--quick", a.quick,
+  cmd->add_flag("--quick", a.options.quick,
                 "the same stages at small size (192x108 halves, 6 s clips, 200 bootstrap "
                 "replicates, 120 ETH frames, 2 navigation runs per scenario)");
-  cmd->add_option("--seed", a.seed, "seed of every seeded stage")->capture_default_str();
-  cmd->add_option("--jobs,-j", a.jobs, "videos rendered at once and worker threads (0 = cores)")
+  cmd->add_option("--seed", a.options.seed, "seed of every seeded stage")->capture_default_str();
+  cmd->add_option("--jobs,-j", a.options.jobs,
+                  "videos rendered at once and worker threads (0 = cores)")
       ->capture_default_str()
       ->check(CLI::Range(0, 256));
   cmd->add_option("--ratings", a.ratings,

@@ -11,15 +11,16 @@ namespace pdm::cli {
 
 namespace {
 
+/// The site's options; the paths, the mode and the attention check as the command line gives
+/// them (defaults: the options').
 struct SiteArgs {
-  std::string set_dir, plan, out, web_dir, mode_default = "local", prolific_code, attention,
-                                           data_url, site_url, consent, instructions, practice,
-                                           title = "Walking behaviour study";
-  bool copy_media = false;
+  study::SiteOptions options;
+  std::string set_dir, plan, out, web_dir, consent, instructions, attention;
+  std::string mode_default{study::to_string(options.mode_default)};
 };
 
 void run_site(const SiteArgs& a) {
-  study::SiteOptions o;
+  study::SiteOptions o = a.options;
   o.set_dir = a.set_dir;
   o.plan_path = a.plan;
   o.out_dir = a.out;
@@ -29,15 +30,9 @@ void run_site(const SiteArgs& a) {
     throw InputError("", 0, "--mode-default",
                      "expected mturk, prolific or local, got \"" + a.mode_default + "\"");
   o.mode_default = *mode;
-  o.prolific_code = a.prolific_code;
   if (!a.attention.empty()) o.attention = study::parse_attention_check(a.attention);
-  o.data_url = a.data_url;
-  o.site_url = a.site_url;
   o.consent_html = a.consent;
   o.instructions_html = a.instructions;
-  o.practice_video = a.practice;
-  o.title = a.title;
-  o.copy_media = a.copy_media;
 
   const study::SiteSummary s = study::build_site(o);
   std::printf("study site: %s (%d slots, %d videos, %.1f MB, %d hard-linked; default mode %s)\n",
@@ -68,28 +63,28 @@ void register_study_site(CLI::App& study) {
                   "mode when the URL names none: mturk, prolific or local")
       ->check(CLI::IsMember({"mturk", "prolific", "local"}))
       ->capture_default_str();
-  cmd->add_option("--prolific-code", args.prolific_code,
+  cmd->add_option("--prolific-code", args.options.prolific_code,
                   "Prolific completion code (redirect to app.prolific.com ...?cc=CODE)");
   cmd->add_option("--attention", args.attention,
                   "attention check as \"text|expected answer\" (answer 1-5 or a scale label: "
                   "asked as a Likert row; otherwise a text field); default: choose \"Agree\"");
-  cmd->add_option("--data-url", args.data_url,
+  cmd->add_option("--data-url", args.options.data_url,
                   "static Prolific mode: POST the site export JSON here before the redirect "
                   "(https); not needed with `pdm study serve`");
-  cmd->add_option("--site-url", args.site_url,
+  cmd->add_option("--site-url", args.options.site_url,
                   "public https address of index.html, used in mturk/layout.html and "
                   "mturk/external_question.xml (default: a placeholder)");
   cmd->add_option("--consent", args.consent, "HTML fragment file for the consent page");
   cmd->add_option("--instructions", args.instructions,
                   "HTML fragment file for the instructions page after consent (default: "
                   "pdmkit's explanation of the reference and question views)");
-  cmd->add_option("--practice", args.practice,
+  cmd->add_option("--practice", args.options.practice_video,
                   "question video id of the set shown once as a practice screen (not stored)");
-  cmd->add_option("--title", args.title, "page title")->capture_default_str();
+  cmd->add_option("--title", args.options.title, "page title")->capture_default_str();
   cmd->add_option("--web-dir", args.web_dir,
                   "pdmkit's web/ folder with site/ and node_modules/ (default: $PDM_WEB_DIR, "
                   "then the source tree's web/)");
-  cmd->add_flag("--copy-media", args.copy_media,
+  cmd->add_flag("--copy-media", args.options.copy_media,
                 "copy the videos instead of hard-linking them when possible");
 }
 
