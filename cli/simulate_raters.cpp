@@ -2,6 +2,7 @@
 // truth model and the rater model of docs/model.md.
 #include <cstdio>
 
+#include "options.h"
 #include "pdm/common/error.h"
 #include "pdm/common/files.h"
 #include "pdm/pipeline/synthetic_ratings.h"
@@ -12,46 +13,40 @@
 
 namespace pdm::cli {
 
-void register_simulate_raters(CLI::App& app) {
-  auto& study = study_noun(app);
-  struct Options {
-    std::string set, plan, truth = "paper", out;
-    std::uint64_t seed = 1;
-    regression::RaterModel raters;
-  };
-  auto o = std::make_shared<Options>();
-  auto* cmd = study.add_subcommand(
-      "simulate-raters", "synthetic rater panel: an MTurk batch results CSV for a set and plan");
-  cmd->add_option("set", o->set, "stimulus set folder (or its manifest.json)")->required();
-  cmd->add_option("--plan", o->plan, "plan.csv (pdm study plan)")->required();
-  cmd->add_option("--truth", o->truth, "truth model: paper or a model.json")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "panel seed")->capture_default_str();
-  cmd->add_option("--careless", o->raters.careless_share,
-                  "share of careless participants (random answers, fail the attention check)")
-      ->capture_default_str();
-  cmd->add_option("--video-sd", o->raters.video_sd,
-                  "sd of the per-video effect in dominance units (0 = raters are the only noise)")
-      ->capture_default_str();
-  cmd->add_option("--leniency-sd", o->raters.leniency_sd,
-                  "sd of per-rater leniency (dominance units)")
-      ->capture_default_str();
-  cmd->add_option("--concentration", o->raters.concentration,
-                  "Beta concentration of a rater's impression of a video (larger = less noise)")
-      ->capture_default_str();
-  cmd->add_option("-o,--out", o->out, "batch results CSV to write")->required();
-  cmd->callback([o] {
-    const auto manifest = study::read_manifest(o->set);
-    const auto plan = study::read_plan(o->plan, manifest);
-    const pipeline::SyntheticBatch batch = pipeline::synthetic_mturk_batch(
-        manifest, plan, regression::load_model(o->truth), o->raters, o->seed);
-    write_file_atomic(o->out, batch.csv);
-    std::size_t videos = 0;
-    for (const auto& e : manifest.entries)
-      videos += e.role == study::VideoRole::question ? 1 : 0;
-    std::printf("simulated %zu participants (%d careless) over %zu videos, seed %llu -> %s\n",
-                batch.panel.participants.size(), batch.careless, videos,
-                static_cast<unsigned long long>(o->seed), o->out.c_str());
-  });
+namespace {
+
+struct RaterPanelArgs {
+  std::string set, plan, truth = "paper", out;
+  std::uint64_t seed = 1;
+  regression::RaterModel raters;
+};
+
+void run_simulate_raters(const RaterPanelArgs& o) {
+  const auto manifest = study::read_manifest(o.set);
+  const auto plan = study::read_plan(o.plan, manifest);
+  const pipeline::SyntheticBatch batch = pipeline::synthetic_mturk_batch(
+      manifest, plan, regression::load_model(o.truth), o.raters, o.seed);
+  write_file_atomic(o.out, batch.csv);
+  std::size_t videos = 0;
+  for (const auto& e : manifest.entries)
+    videos += e.role == study::VideoRole::question ? 1 : 0;
+  std::printf("simulated %zu participants (%d careless) over %zu videos, seed %llu -> %s\n",
+              batch.panel.participants.size(), batch.careless, videos,
+              static_cast<unsigned long long>(o.seed), o.out.c_str());
+}
+
+}  // namespace
+
+void register_simulate_raters(CLI::App& study) {
+  auto [cmd, o] = add_verb<RaterPanelArgs>(
+      study, "simulate-raters",
+      "synthetic rater panel: an MTurk batch results CSV for a set and plan", run_simulate_raters);
+  cmd->add_option("set", o.set, "stimulus set folder (or its manifest.json)")->required();
+  cmd->add_option("--plan", o.plan, "plan.csv (pdm study plan)")->required();
+  cmd->add_option("--truth", o.truth, "truth model: paper or a model.json")->capture_default_str();
+  cmd->add_option("--seed", o.seed, "panel seed")->capture_default_str();
+  add_rater_panel_options(cmd, o.raters);
+  cmd->add_option("-o,--out", o.out, "batch results CSV to write")->required();
 }
 
 }  // namespace pdm::cli
