@@ -732,8 +732,6 @@ double cell_quantile(const GridAxis& axis, const std::vector<double>& mass, doub
   return axis.hi.back();
 }
 
-// One-sided 95 % quantile of Student's t with `dof` degrees of freedom (Cornish-Fisher
-// expansion around the normal quantile; within 0.2 % for dof >= 3).
 // Radical inverse in base b: a low-discrepancy point in [0, 1) for sample index i.
 double radical_inverse(std::size_t i, std::size_t b) {
   double inv = 1.0 / static_cast<double>(b), f = inv, r = 0;
