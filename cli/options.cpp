@@ -55,6 +55,10 @@ void add_set_argument(CLI::App* cmd, std::string& set) {
   cmd->add_option("set", set, "set folder holding manifest.json")->required();
 }
 
+void add_plan_option(CLI::App* cmd, std::string& plan) {
+  cmd->add_option("--plan", plan, "plan.csv (pdm study plan)")->required();
+}
+
 void add_database_option(CLI::App* cmd, std::string& db) {
   cmd->add_option("--db", db, "study database")->capture_default_str();
 }

@@ -41,6 +41,8 @@ void add_render_options(CLI::App* cmd, RenderFlags& flags);
 
 /// SET: the stimulus set folder holding manifest.json (required).
 void add_set_argument(CLI::App* cmd, std::string& set);
+/// --plan: the study plan CSV written by `pdm study plan` (required).
+void add_plan_option(CLI::App* cmd, std::string& plan);
 /// --db: the study database (its default is the field's value).
 void add_database_option(CLI::App* cmd, std::string& db);
 /// --scenario-dir: a folder of <scenario>.toml files to read instead of the built-in study ones.

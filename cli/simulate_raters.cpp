@@ -42,7 +42,7 @@ void register_simulate_raters(CLI::App& study) {
       study, "simulate-raters",
       "synthetic rater panel: an MTurk batch results CSV for a set and plan", run_simulate_raters);
   cmd->add_option("set", o.set, "stimulus set folder (or its manifest.json)")->required();
-  cmd->add_option("--plan", o.plan, "plan.csv (pdm study plan)")->required();
+  add_plan_option(cmd, o.plan);
   cmd->add_option("--truth", o.truth, "truth model: paper or a model.json")->capture_default_str();
   cmd->add_option("--seed", o.seed, "panel seed")->capture_default_str();
   add_rater_panel_options(cmd, o.raters);

@@ -111,9 +111,9 @@ void register_serve(CLI::App& study) {
   auto [cmd, a] = add_verb<ServeArgs>(
       study, "serve",
       "run the study: serve the site, assign plan slots live, store answers in the DB", run_serve);
-  cmd->add_option("set", a.set, "stimulus set folder (manifest.json and videos)")->required();
-  cmd->add_option("--plan", a.plan, "plan.csv")->required();
-  cmd->add_option("--db", a.db, "study database (created when absent)")->capture_default_str();
+  add_set_argument(cmd, a.set);
+  add_plan_option(cmd, a.plan);
+  add_database_option(cmd, a.db);
   cmd->add_option("--port", a.port, "TCP port (0: any free port)")
       ->capture_default_str()
       ->check(CLI::Range(0, 65535));

@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "options.h"
 #include "pdm/common/error.h"
 #include "pdm/study/site.h"
 #include "verbs.h"
@@ -54,9 +55,8 @@ void register_study_site(CLI::App& study) {
       "build the static jsPsych study site (index.html, lib/, media/, study.json, mturk/) from a "
       "stimulus set and a plan; runs on MTurk, Prolific or in the lab with no CDN",
       run_site);
-  cmd->add_option("set", args.set_dir, "stimulus set folder (manifest.json and videos)")
-      ->required();
-  cmd->add_option("--plan", args.plan, "study plan CSV (slot,scenario,videos)")->required();
+  add_set_argument(cmd, args.set_dir);
+  add_plan_option(cmd, args.plan);
   cmd->add_option("-o,--output", args.out, "site folder to write (an older site is replaced)")
       ->required();
   cmd->add_option("--mode-default", args.mode_default,

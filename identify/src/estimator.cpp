@@ -275,8 +275,7 @@ bool FilterEngine::predict_grid(Filter& f, sim::Vec2 position, sim::Vec2 velocit
   // are predicted once each for every (horizon, radius); every cell maps onto one of them.
   map_cells_to_neighbour_sets(f);
   const bool interacted = predict_neighbour_sets(f, position, velocity, pref, dt_s);
-  f.p_interacting = interaction_probability(f, kInteracts);
-  f.p_held_back = interaction_probability(f, kHeldBack);
+  update_interaction_probabilities(f);
   return interacted;
 }
 
@@ -339,20 +338,23 @@ bool FilterEngine::predict_neighbour_sets(Filter& f, sim::Vec2 position, sim::Ve
   return interacted;
 }
 
-double FilterEngine::interaction_probability(const Filter& f, unsigned char deviation) const {
-  // Posterior probability (before this step's update) that neighbours change the velocity by
-  // more than the threshold the `deviation` bit stands for.
+void FilterEngine::update_interaction_probabilities(Filter& f) const {
+  // Posterior probabilities (before this step's update) that neighbours change the velocity by
+  // more than interaction_threshold_mps and by more than held_back_threshold_mps, in one pass.
   const auto& ax = grid_.axes;
   const std::size_t per_set = ax[2].size() * ax[3].size();
-  double p = 0;
+  double interacting = 0, held_back = 0;
   std::size_t c = 0;
   for (std::size_t i = 0; i < ax[0].size(); ++i)
     for (std::size_t j = 0; j < ax[1].size(); ++j) {
       const std::size_t base = f.set_of_cell[i * ax[1].size() + j] * per_set;
-      for (std::size_t ab = 0; ab < per_set; ++ab, ++c)
-        if (f.deviates[base + ab] & deviation) p += f.post[c];
+      for (std::size_t ab = 0; ab < per_set; ++ab, ++c) {
+        if (f.deviates[base + ab] & kInteracts) interacting += f.post[c];
+        if (f.deviates[base + ab] & kHeldBack) held_back += f.post[c];
+      }
     }
-  return p;
+  f.p_interacting = interacting;
+  f.p_held_back = held_back;
 }
 
 void FilterEngine::update_grid(Filter& f, const Sighting* seen, double dt_s,

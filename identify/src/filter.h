@@ -153,7 +153,8 @@ class FilterEngine {
   void map_cells_to_neighbour_sets(Filter& f) const;
   bool predict_neighbour_sets(Filter& f, sim::Vec2 position, sim::Vec2 velocity, sim::Vec2 pref,
                               double dt_s) const;
-  double interaction_probability(const Filter& f, unsigned char deviation) const;
+  /// f.p_interacting and f.p_held_back from the step's deviations and the grid posterior.
+  void update_interaction_probabilities(Filter& f) const;
   void update_grid(Filter& f, const Sighting* seen, double dt_s, double pred_var) const;
   // Advances the ORCA model over dt_s from (position, velocity); returns the end position.
   sim::Vec2 integrate(Filter& f, const sim::AgentSettings& a, sim::Vec2 position,

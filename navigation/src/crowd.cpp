@@ -188,6 +188,10 @@ class CrowdRunner {
     window_.noise_m = s_.noise_m;
     truth_.step_s = dt_;
     truth_.positions.assign(n_, {});
+    for (const auto& agent : sc_.agents) {
+      const sim::Vec2 g = agent.goal.value_or(agent.start);
+      truth_.goals.push_back({g.x, g.y});
+    }
     record_truth();
     std::int64_t all_arrived_step = -1;
     for (std::int64_t step = 1; step <= max_steps; ++step) {
@@ -346,13 +350,10 @@ class CrowdRunner {
   // The agents' settings as they are now (robots re-plan theirs), for oracle estimators.
   const SimulationTruth& current_truth() {
     truth_.radius_m.resize(n_), truth_.pref_speed_mps.resize(n_), truth_.max_speed_mps.resize(n_);
-    truth_.goals.resize(n_);
     for (std::size_t i = 0; i < n_; ++i) {
       truth_.radius_m[i] = settings_[i].radius_m;
       truth_.pref_speed_mps[i] = settings_[i].pref_speed_mps;
       truth_.max_speed_mps[i] = settings_[i].max_speed_mps;
-      const sim::Vec2 g = sc_.agents[i].goal.value_or(sc_.agents[i].start);
-      truth_.goals[i] = {g.x, g.y};
     }
     return truth_;
   }

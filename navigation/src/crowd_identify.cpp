@@ -87,21 +87,18 @@ DominanceEstimator oracle_estimator(const regression::Model& model) {
 DominanceEstimator prior_estimator(const regression::Model& model) {
   // The prior's mean dominance by the midpoint rule on 8 points per parameter over the box.
   const identify::ParameterPrior prior = identify::EstimatorSettings{}.prior;
-  constexpr int kPoints = 8;
+  constexpr std::size_t kPoints = 8, kCount = kPoints * kPoints * kPoints * kPoints * kPoints;
   double sum = 0;
-  std::size_t count = 0;
   MotionParameters p{};
-  for (int a = 0; a < kPoints; ++a)
-    for (int b = 0; b < kPoints; ++b)
-      for (int c = 0; c < kPoints; ++c)
-        for (int e = 0; e < kPoints; ++e)
-          for (int g = 0; g < kPoints; ++g, ++count) {
-            const int index[] = {a, b, c, e, g};
-            for (std::size_t k = 0; k < p.size(); ++k)
-              p[k] = prior.min[k] + (prior.max[k] - prior.min[k]) * (index[k] + 0.5) / kPoints;
-            sum += identify::dominance_of(model, p);
-          }
-  const double mean = sum / static_cast<double>(count);
+  for (std::size_t point = 0; point < kCount; ++point) {
+    std::size_t digits =
+        point;  // its index along each parameter: base-kPoints digits, last fastest
+    for (std::size_t k = p.size(); k-- > 0; digits /= kPoints)
+      p[k] = prior.min[k] + (prior.max[k] - prior.min[k]) *
+                                (static_cast<double>(digits % kPoints) + 0.5) / kPoints;
+    sum += identify::dominance_of(model, p);
+  }
+  const double mean = sum / static_cast<double>(kCount);
   return [mean](const ObservedWindow& window, std::uint64_t) {
     return std::vector<double>(window.positions.size(), mean);
   };
