@@ -1,8 +1,18 @@
 # cli: the `pdm` command, thin verbs over the libraries. Each verb lives in its own file and
 # registers itself in main.cpp's table.
 find_package(CLI11 REQUIRED)
+
+# docs/cli.md, the command reference, is embedded at build time: every command's summary and
+# details in --help come from its section there.
+set(PDM_COMMAND_REFERENCE_FILE ${PROJECT_SOURCE_DIR}/docs/cli.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PDM_COMMAND_REFERENCE_FILE})
+file(READ ${PDM_COMMAND_REFERENCE_FILE} PDM_COMMAND_REFERENCE)
+configure_file(command_reference.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/command_reference.cpp @ONLY)
+
 add_executable(pdm
   main.cpp
+  command_help.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/command_reference.cpp
   # verbs (one file each; keep this list sorted)
   cluster.cpp
   fit.cpp

@@ -70,11 +70,7 @@ void run_stimuli(const StimuliArgs& s) {
 }
 
 void register_slurm_stimuli(CLI::App& slurm) {
-  auto [stimuli, s] = add_verb<StimuliArgs>(
-      slurm, "stimuli",
-      "job array: one `pdm stimuli build --shard K/N` per task, then a merge job that verifies "
-      "every video's hash and writes the manifest",
-      run_stimuli);
+  auto [stimuli, s] = add_verb<StimuliArgs>(slurm, "stimuli", run_stimuli);
   add_set_argument(stimuli, s.set);
   stimuli->add_option("--scenario-dir", s.scenario_dir,
                       "scenario files for build and analyse (default: the embedded ones)");
@@ -95,11 +91,7 @@ void run_identify(const IdentifyArgs& i) {
 }
 
 void register_slurm_identify(CLI::App& slurm) {
-  auto [identify, i] = add_verb<IdentifyArgs>(
-      slurm, "identify",
-      "job array: `pdm identify` per trajectory file into OUT/<name>/, then a merge job that "
-      "checks every output and writes OUT/index.csv",
-      run_identify);
+  auto [identify, i] = add_verb<IdentifyArgs>(slurm, "identify", run_identify);
   identify->add_option("FILES", i.files, "trajectory files")->required();
   identify->add_option("-o,--out", i.out, "output folder")->required();
   i.slurm.options.tasks = 0;
@@ -114,19 +106,15 @@ void run_merge_identify(const std::string& merge_out) {
 }
 
 void register_merge_identify(CLI::App& cluster) {
-  auto [merge, merge_out] = add_verb<std::string>(
-      cluster, "merge-identify",
-      "check that every file of a `cluster slurm identify` batch has its outputs; write index.csv",
-      run_merge_identify);
+  auto [merge, merge_out] = add_verb<std::string>(cluster, "merge-identify", run_merge_identify);
   merge->add_option("out", merge_out, "the batch's output folder")->required();
 }
 
 }  // namespace
 
 void register_cluster(CLI::App& app) {
-  CLI::App& cluster =
-      noun(app, "cluster", "stimulus builds and identify batches as cluster jobs (Slurm)");
-  CLI::App& slurm = noun(cluster, "slurm", "write (and submit) Slurm job arrays");
+  CLI::App& cluster = noun(app, "cluster");
+  CLI::App& slurm = noun(cluster, "slurm");
   register_slurm_stimuli(slurm);
   register_slurm_identify(slurm);
   register_merge_identify(cluster);

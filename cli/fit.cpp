@@ -60,9 +60,7 @@ void run_fit(FitArgs& a) {
 }  // namespace
 
 void register_fit(CLI::App& app) {
-  auto [cmd, a] = add_verb<FitArgs>(
-      app, "fit",
-      "fit the PDM (d = D . x) to per-video labels; LOOCV, bootstrap, model.json, report", run_fit);
+  auto [cmd, a] = add_verb<FitArgs>(app, "fit", run_fit);
   auto& job = a.job;
   auto* labels = cmd->add_option("--labels", job.labels_path, "labels CSV (pdm study labels)");
   auto* db = cmd->add_option("--db", a.db,

@@ -103,9 +103,7 @@ void run(IdentifyOptions& o) {
 }  // namespace
 
 void register_identify(CLI::App& app) {
-  auto [cmd, o] = add_verb<IdentifyOptions>(
-      app, "identify",
-      "estimate each pedestrian's five motion parameters and dominance from trajectories", run);
+  auto [cmd, o] = add_verb<IdentifyOptions>(app, "identify", run);
   add_input_options(cmd, o);
   add_estimator_options(cmd, o);
 }

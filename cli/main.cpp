@@ -8,12 +8,6 @@
 
 namespace pdm::cli {
 
-CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description) {
-  auto* sub = app.add_subcommand(name, description);
-  sub->require_subcommand(1);
-  return *sub;
-}
-
 namespace {
 
 void register_all(CLI::App& app) {
@@ -21,12 +15,11 @@ void register_all(CLI::App& app) {
   // runtime. `pdm --help` lists them in this order.
   register_reproduce(app);
   register_simulate(app);
-  CLI::App& stimuli =
-      noun(app, "stimuli", "stimulus sets: design the videos' parameters, build them");
+  CLI::App& stimuli = noun(app, "stimuli");
   register_stimuli(stimuli);
   register_stimuli_build(stimuli);
   register_render(app);
-  CLI::App& study = noun(app, "study", "the perception study: plan, site, imports, labels");
+  CLI::App& study = noun(app, "study");
   register_study(study);
   register_study_site(study);
   register_study_serve(study);
@@ -52,9 +45,7 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pdm ") + std::string(pdm::version()));
   app.require_subcommand(1);
   app.fallthrough(false);
-  app.add_subcommand("help", "list the verbs")->callback([&app] {
-    std::fputs(app.help().c_str(), stdout);
-  });
+  add_command(app, "help")->callback([&app] { std::fputs(app.help().c_str(), stdout); });
   register_all(app);
   return report_errors("pdm", [&] {
     try {

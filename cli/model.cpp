@@ -48,10 +48,8 @@ void run_show(const ShowArgs& o) {
 }  // namespace
 
 void register_model(CLI::App& app) {
-  auto& model =
-      noun(app, "model", "the Pedestrian Dominance Model: predict dominance, show a model");
-  auto [predict, o] = add_verb<PredictArgs>(
-      model, "predict", "dominance d = D . x of one parameter set", run_predict);
+  auto& model = noun(app, "model");
+  auto [predict, o] = add_verb<PredictArgs>(model, "predict", run_predict);
   predict->add_option("--model", o.model, "paper (built in) or a model.json")
       ->capture_default_str();
   predict->add_option("--set", o.set,
@@ -60,8 +58,7 @@ void register_model(CLI::App& app) {
                       "all five values: neighbor_dist,max_neighbors,planning_horizon,radius,"
                       "pref_speed");
   predict->add_option("--scenario", o.scenario, "use this scenario's fit when the model has one");
-  auto [show, s] = add_verb<ShowArgs>(
-      model, "show", "print a model's form, coefficients and fit statistics", run_show);
+  auto [show, s] = add_verb<ShowArgs>(model, "show", run_show);
   show->add_option("--model", s.model, "paper (built in) or a model.json")->capture_default_str();
 }
 

@@ -149,12 +149,7 @@ void run_navigate(NavigateOptions& opt) {
 }  // namespace
 
 void register_navigate(CLI::App& app) {
-  auto [cmd, opt] = add_verb<NavigateOptions>(
-      app, "navigate",
-      "robots with complementary dominance among a scenario's pedestrians: online dominance "
-      "estimation from noisy tracks, complementary parameters every few seconds, social-navigation "
-      "metrics over seeded runs",
-      run_navigate);
+  auto [cmd, opt] = add_verb<NavigateOptions>(app, "navigate", run_navigate);
   cmd->option_defaults()->always_capture_default();
   cmd->add_option("scenario", opt.scenario,
                   "scenario file (e.g. scenarios/navigation/robot_crossing.toml)")

@@ -32,9 +32,7 @@ void run_render(RenderArgs& a) {
 }  // namespace
 
 void register_render(CLI::App& app) {
-  auto [cmd, args] = add_verb<RenderArgs>(
-      app, "render",
-      "simulate a scenario's reference and question runs and render the stimulus MP4", run_render);
+  auto [cmd, args] = add_verb<RenderArgs>(app, "render", run_render);
   auto& job = args.job;
   cmd->add_option("scenario", job.scenario, "scenario file (.toml)")->required();
   cmd->add_option("--set", job.question_overrides,

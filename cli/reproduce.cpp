@@ -48,13 +48,7 @@ void run_reproduce(const ReproduceArgs& a) {
 }  // namespace
 
 void register_reproduce(CLI::App& app) {
-  auto [cmd, a] = add_verb<ReproduceArgs>(
-      app, "reproduce",
-      "the paper's study end to end: design and build the stimulus videos, study site, plan, "
-      "ratings (synthetic panel unless --ratings), import, labels, PDM fit with LOOCV and "
-      "bootstrap, narrow-exit and trajectory analyses, ETH identification, navigation and "
-      "vehicle demonstrations, and a report; an interrupted run resumes where it stopped",
-      run_reproduce);
+  auto [cmd, a] = add_verb<ReproduceArgs>(app, "reproduce", run_reproduce);
   cmd->add_option("-o,--output", a.run, "run folder (stages/, set/, site/, fit/, report/, ...)")
       ->capture_default_str();
   cmd->add_flag("--quick", a.options.quick,

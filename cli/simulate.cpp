@@ -40,9 +40,7 @@ void simulate(const SimulateOptions& o) {
 }  // namespace
 
 void register_simulate(CLI::App& app) {
-  auto [cmd, options] = add_verb<SimulateOptions>(
-      app, "simulate",
-      "run one scenario file until its highlighted agent arrives (+ grace) or the limit", simulate);
+  auto [cmd, options] = add_verb<SimulateOptions>(app, "simulate", simulate);
   cmd->add_option("scenario", options.scenario, "scenario file (TOML, docs/scenarios.md)")
       ->required();
   cmd->add_option("--set", options.overrides,

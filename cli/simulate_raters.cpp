@@ -38,9 +38,7 @@ void run_simulate_raters(const RaterPanelArgs& o) {
 }  // namespace
 
 void register_simulate_raters(CLI::App& study) {
-  auto [cmd, o] = add_verb<RaterPanelArgs>(
-      study, "simulate-raters",
-      "synthetic rater panel: an MTurk batch results CSV for a set and plan", run_simulate_raters);
+  auto [cmd, o] = add_verb<RaterPanelArgs>(study, "simulate-raters", run_simulate_raters);
   cmd->add_option("set", o.set, "stimulus set folder (or its manifest.json)")->required();
   add_plan_option(cmd, o.plan);
   cmd->add_option("--truth", o.truth, "truth model: paper or a model.json")->capture_default_str();

@@ -38,10 +38,7 @@ void run_design(DesignArgs& a) {
 }  // namespace
 
 void register_stimuli(CLI::App& stimuli) {
-  auto [cmd, args] = add_verb<DesignArgs>(
-      stimuli, "design",
-      "draw the highlighted agent's five parameters per question video; write the manifest",
-      run_design);
+  auto [cmd, args] = add_verb<DesignArgs>(stimuli, "design", run_design);
   auto& job = args.job;
   cmd->add_option("--per-scenario", job.design.per_scenario, "question videos per scenario")
       ->capture_default_str()

@@ -101,9 +101,7 @@ void run_analyse(const AnalyseArgs& an) {
 }  // namespace
 
 void register_stimuli_build(CLI::App& stimuli) {
-  auto [cmd, args] = add_verb<BuildArgs>(
-      stimuli, "build", "simulate and render every manifest entry (resumable, parallel, shardable)",
-      run_build);
+  auto [cmd, args] = add_verb<BuildArgs>(stimuli, "build", run_build);
   add_set_argument(cmd, args.set);
   cmd->add_option("--jobs,-j", args.jobs, "videos rendered at once (0 = number of cores)")
       ->capture_default_str()
@@ -117,14 +115,10 @@ void register_stimuli_build(CLI::App& stimuli) {
   cmd->add_option("--set", args.sets,
                   "scenario override for every entry, e.g. duration=5 (repeatable; recorded)");
 
-  auto [merge, merge_set] = add_verb<std::string>(
-      stimuli, "merge",
-      "verify every entry's video hash from the shard records; write the manifest", run_merge);
+  auto [merge, merge_set] = add_verb<std::string>(stimuli, "merge", run_merge);
   merge->add_option("set", merge_set, "set folder holding manifest.json and shards/")->required();
 
-  auto [analyse, an] = add_verb<AnalyseArgs>(
-      stimuli, "analyse", "narrow-exit times vs PDM dominance, trajectory figures (SET/analysis/)",
-      run_analyse);
+  auto [analyse, an] = add_verb<AnalyseArgs>(stimuli, "analyse", run_analyse);
   add_set_argument(analyse, an.set);
   add_scenario_dir_option(analyse, an.scenario_dir);
 }

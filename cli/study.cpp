@@ -42,9 +42,7 @@ void run_plan(const PlanArgs& a) {
 }
 
 void register_plan(CLI::App& study) {
-  auto [cmd, args] = add_verb<PlanArgs>(
-      study, "plan", "assign each participant slot one scenario and a balanced set of its videos",
-      run_plan);
+  auto [cmd, args] = add_verb<PlanArgs>(study, "plan", run_plan);
   cmd->add_option("set", args.set, "stimulus set folder (manifest.json) or manifest file")
       ->required();
   cmd->add_option("--participants", args.participants, "participant slots")
@@ -82,11 +80,7 @@ void run_import(const ImportArgs& a) {
 }
 
 void register_import(CLI::App& study) {
-  auto [cmd, args] = add_verb<ImportArgs>(
-      study, "import",
-      "import MTurk batch results CSVs and study-site exports into the study database; flags "
-      "rejected, duplicate-worker, failed-attention and incomplete assignments",
-      run_import);
+  auto [cmd, args] = add_verb<ImportArgs>(study, "import", run_import);
   cmd->add_option("files", args.files, "batch results CSVs and/or site export JSON files");
   cmd->add_option("--db", args.db, "study database (SQLite; created when absent)")
       ->capture_default_str();
@@ -133,9 +127,7 @@ void run_labels(const LabelArgs& a) {
 }
 
 void register_labels(CLI::App& study) {
-  auto [cmd, args] = add_verb<LabelArgs>(
-      study, "labels", "per-video dominance labels d (paper's formula) with 95% CI, alpha and ICC",
-      run_labels);
+  auto [cmd, args] = add_verb<LabelArgs>(study, "labels", run_labels);
   add_database_option(cmd, args.db);
   cmd->add_flag("--include-excluded", args.include_excluded,
                 "also use flagged assignments (rejected, duplicate, failed attention, incomplete)");

@@ -107,9 +107,7 @@ void run_power(PowerArgs& a) {
 }  // namespace
 
 void register_study_power(CLI::App& study) {
-  auto [cmd, a] = add_verb<PowerArgs>(
-      study, "power", "plan a study's size: expected interval widths and LOOCV MAE by simulation",
-      run_power);
+  auto [cmd, a] = add_verb<PowerArgs>(study, "power", run_power);
   cmd->add_option("--participants", a.participants, "participant counts (comma-separated)")
       ->capture_default_str();
   cmd->add_option("--videos-per-scenario", a.videos, "videos per scenario (comma-separated)")

@@ -108,9 +108,7 @@ void run_serve(const ServeArgs& a) {
 }
 
 void register_serve(CLI::App& study) {
-  auto [cmd, a] = add_verb<ServeArgs>(
-      study, "serve",
-      "run the study: serve the site, assign plan slots live, store answers in the DB", run_serve);
+  auto [cmd, a] = add_verb<ServeArgs>(study, "serve", run_serve);
   add_set_argument(cmd, a.set);
   add_plan_option(cmd, a.plan);
   add_database_option(cmd, a.db);
@@ -158,9 +156,7 @@ void run_status(const StatusArgs& a) {
 }
 
 void register_status(CLI::App& study) {
-  auto [cmd, a] = add_verb<StatusArgs>(
-      study, "status", "progress: completions per slot, scenario and video; abandoned and flagged",
-      run_status);
+  auto [cmd, a] = add_verb<StatusArgs>(study, "status", run_status);
   add_database_option(cmd, a.db);
   cmd->add_flag("--slots", a.slots, "also list every slot");
 }
@@ -176,10 +172,7 @@ void run_participants(const ParticipantsArgs& a) {
 }
 
 void register_participants(CLI::App& study) {
-  auto [cmd, a] = add_verb<ParticipantsArgs>(
-      study, "participants",
-      "every participant id with status (completed, running, abandoned, flagged and why)",
-      run_participants);
+  auto [cmd, a] = add_verb<ParticipantsArgs>(study, "participants", run_participants);
   add_database_option(cmd, a.db);
   cmd->add_option("--csv", a.csv, "also write the list as CSV (for approving and paying)");
 }
@@ -200,9 +193,7 @@ void run_exclude(const ExcludeArgs& a) {
 }
 
 void register_exclude(CLI::App& study) {
-  auto [cmd, a] = add_verb<ExcludeArgs>(
-      study, "exclude", "exclude a participant's answers from labels (kept in the database)",
-      run_exclude);
+  auto [cmd, a] = add_verb<ExcludeArgs>(study, "exclude", run_exclude);
   cmd->add_option("participant", a.participant, "participant id")->required();
   add_database_option(cmd, a.db);
   cmd->add_option("--reason", a.reason, "why (shown by pdm study participants)");

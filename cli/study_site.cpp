@@ -50,11 +50,7 @@ void run_site(const SiteArgs& a) {
 }  // namespace
 
 void register_study_site(CLI::App& study) {
-  auto [cmd, args] = add_verb<SiteArgs>(
-      study, "site",
-      "build the static jsPsych study site (index.html, lib/, media/, study.json, mturk/) from a "
-      "stimulus set and a plan; runs on MTurk, Prolific or in the lab with no CDN",
-      run_site);
+  auto [cmd, args] = add_verb<SiteArgs>(study, "site", run_site);
   add_set_argument(cmd, args.set_dir);
   add_plan_option(cmd, args.plan);
   cmd->add_option("-o,--output", args.out, "site folder to write (an older site is replaced)")

@@ -73,12 +73,7 @@ void run_vehicle(VehicleOptions& opt) {
 }  // namespace
 
 void register_vehicle(CLI::App& app) {
-  auto [cmd, opt] = add_verb<VehicleOptions>(
-      app, "vehicle",
-      "autonomous vehicle at a pedestrian crossing: AutonoVi-style sampling planner with the "
-      "dominance-aware proximity cost C_ped*exp(-s*d_i - |p_i - p_v|); runs the dominant and the "
-      "submissive crossing cases and a sweep over s",
-      run_vehicle);
+  auto [cmd, opt] = add_verb<VehicleOptions>(app, "vehicle", run_vehicle);
   cmd->option_defaults()->always_capture_default();
   cmd->add_option("scenario", opt.scenario,
                   "crossing file (docs/navigation.md); default: the built-in copy of "

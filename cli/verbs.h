@@ -1,6 +1,7 @@
 #pragma once
 // Verb registration for the `pdm` command. Each verb file defines one register_* function that
-// adds its subcommands (and options) to the app or to their noun; the callback parses nothing
+// adds its subcommands (and options) to the app or to their noun; a command's summary and details
+// are its section of docs/cli.md, embedded at build time. The callback parses nothing
 // itself, calls one library function and prints a short summary. Errors are thrown as
 // pdm::InputError (bad input) or pdm::RuntimeError and reported by main() as one line with exit
 // status 1.
@@ -10,8 +11,22 @@
 
 namespace pdm::cli {
 
+/// A command's text in docs/cli.md (embedded at build time): the summary line `pdm help` lists
+/// and the details that `--help` prints below the options.
+struct CommandHelp {
+  std::string summary;
+  std::string details;
+};
+
+/// The section `## pdm <path>` of docs/cli.md (path e.g. "study site"); std::logic_error when
+/// it is missing or has no summary line.
+CommandHelp command_help(const std::string& path);
+
+/// Adds the subcommand `name` to `parent`, described by its section of docs/cli.md.
+CLI::App* add_command(CLI::App& parent, const std::string& name);
+
 /// Adds the noun subcommand `name` (e.g. "model"), which takes one of its verbs.
-CLI::App& noun(CLI::App& app, const std::string& name, const std::string& description);
+CLI::App& noun(CLI::App& app, const std::string& name);
 
 /// A verb being declared: its subcommand, to add options to, and the value they bind to.
 template <typename Options>
@@ -20,13 +35,12 @@ struct Verb {
   Options& options;
 };
 
-/// Adds the verb `name` to `parent` with a fresh Options value for its options to bind to; once
-/// the command line is parsed, CLI11 calls run(options).
+/// Adds the verb `name` to `parent` (add_command) with a fresh Options value for its options to
+/// bind to; once the command line is parsed, CLI11 calls run(options).
 template <typename Options, typename Run>
-Verb<Options> add_verb(CLI::App& parent, const std::string& name, const std::string& description,
-                       Run run) {
+Verb<Options> add_verb(CLI::App& parent, const std::string& name, Run run) {
   auto options = std::make_shared<Options>();
-  CLI::App* cmd = parent.add_subcommand(name, description);
+  CLI::App* cmd = add_command(parent, name);
   cmd->callback([options, run] { run(*options); });
   return {cmd, *options};
 }
