@@ -409,9 +409,8 @@ class CrowdRunner {
       const std::size_t r = layout_.robots[j];
       RobotTally& y = tally_[j];
       const double d_true = desired_for(r, true_d_);
-      const double d_est = std::isnan(y.d_des) ? d_true : y.d_des;
       if (update_step || t <= s_.update_every_s)
-        run_.samples.push_back({t, static_cast<int>(j), robot_d_[r], d_est, d_true, y.perceived});
+        run_.samples.push_back({t, static_cast<int>(j), robot_d_[r], y.d_des, d_true, y.perceived});
       if (t >= s_.settle_s && !std::isnan(y.d_des)) {
         y.gap_estimated_sum += std::abs(robot_d_[r] - y.d_des);
         y.gap_true_sum += std::abs(robot_d_[r] - d_true);
@@ -620,16 +619,21 @@ std::string crowd_runs_csv(const CrowdSummary& summary) {
   return out;
 }
 
+namespace {
+/// The value, or an empty cell for NaN (no estimate yet).
+std::string estimate_cell(double value) {
+  return std::isnan(value) ? std::string() : format_double(value);
+}
+}  // namespace
+
 std::string crowd_complementarity_csv(const CrowdSummary& summary) {
   std::string out = "seed,time_s,robot,d_robot,d_des_estimated,d_des_true,d_robot_perceived\n";
   for (const auto& run : summary.runs_detail)
     for (const auto& c : run.samples)
-      out +=
-          std::to_string(run.seed) + "," + format_double(c.time_s) + "," + std::to_string(c.robot) +
-          "," + format_double(c.d_robot) + "," + format_double(c.d_des_estimated) + "," +
-          format_double(c.d_des_true) + "," +
-          (std::isnan(c.d_robot_perceived) ? std::string() : format_double(c.d_robot_perceived)) +
-          "\n";
+      out += std::to_string(run.seed) + "," + format_double(c.time_s) + "," +
+             std::to_string(c.robot) + "," + format_double(c.d_robot) + "," +
+             estimate_cell(c.d_des_estimated) + "," + format_double(c.d_des_true) + "," +
+             estimate_cell(c.d_robot_perceived) + "\n";
   return out;
 }
 

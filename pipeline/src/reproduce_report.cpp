@@ -417,24 +417,28 @@ void add_navigation_charts(Document& doc, const Json& summary) {
     c.x_label = "time (s)";
     c.y_label = "dominance (0..1)";
     Series robot{"robot's own d", SeriesKind::line, {}, {}, {}, {}, {}};
-    Series est{"d_des from estimated pedestrian dominance", SeriesKind::line, {}, {}, {}, {}, {}};
+    Series est{
+        "d_des from estimated pedestrian dominance", SeriesKind::dashed_line, {}, {}, {}, {}, {}};
     Series truth{"d_des from true pedestrian dominance", SeriesKind::line, {}, {}, {}, {}, {}};
     for (const auto& p : s["first_run_samples"]) {
       const double time = p[0].get<double>();
       robot.x.push_back(time), robot.y.push_back(p[1].get<double>());
-      est.x.push_back(time), est.y.push_back(p[2].get<double>());
+      if (!p[2].is_null()) est.x.push_back(time), est.y.push_back(p[2].get<double>());
       truth.x.push_back(time), truth.y.push_back(p[3].get<double>());
     }
     if (robot.x.empty()) continue;
     c.series = {robot, est, truth};
     c.y_min = 0, c.y_max = 1;
     const std::string name = s["scenario"].get<std::string>();
-    doc.figure({"navigation_" + name,
-                "Complementarity over time in the first seeded run of " + name +
-                    ": the robot's dominance under the PDM (blue) and the desired complementary "
-                    "dominance d_des from the estimated (orange) and the true (green) pedestrian "
-                    "dominance. Horizontal axis: simulated time, s; vertical: dominance 0..1.",
-                c});
+    doc.figure(
+        {"navigation_" + name,
+         "Complementarity over time in the first seeded run of " + name +
+             ": the robot's dominance under the PDM (blue) and the desired complementary "
+             "dominance d_des from the estimated (orange, dashed, from the first estimate on) and "
+             "the "
+             "true (green) pedestrian dominance. Horizontal axis: simulated time, s; vertical: "
+             "dominance 0..1.",
+         c});
   }
 }
 

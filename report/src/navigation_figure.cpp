@@ -292,8 +292,9 @@ std::string crowd_figure_caption(const CrowdSummary& summary) {
     if (it->robot == 0) {
       caption += " Robot 1 at t = " + format_fixed(it->time_s, 1) + " s: d_robot " +
                  format_fixed(it->d_robot, 2) + ", d_des from estimates " +
-                 format_fixed(it->d_des_estimated, 2) + ", from true dominance " +
-                 format_fixed(it->d_des_true, 2) + ".";
+                 (std::isnan(it->d_des_estimated) ? std::string("(none yet)")
+                                                  : format_fixed(it->d_des_estimated, 2)) +
+                 ", from true dominance " + format_fixed(it->d_des_true, 2) + ".";
       break;
     }
   return caption;

@@ -102,7 +102,7 @@ class Painter {
       const Color col = s.color.value_or(palette(i));
       if (s.kind == SeriesKind::bars)
         bars(s, col, bar_series++, bar_count);
-      else if (s.kind == SeriesKind::line)
+      else if (s.kind == SeriesKind::line || s.kind == SeriesKind::dashed_line)
         polyline(s, col);
       else
         points(s, col);
@@ -200,9 +200,16 @@ class Painter {
   void polyline(const Series& s, Color col) {
     cairo_set_source_rgb(cr_, col.r, col.g, col.b);
     cairo_set_line_width(cr_, 2);
+    set_dash(s.kind == SeriesKind::dashed_line);
     for (size_t i = 0; i < s.y.size(); ++i)
       (i ? cairo_line_to : cairo_move_to)(cr_, px(s.x[i]), py(s.y[i]));
     cairo_stroke(cr_);
+    set_dash(false);
+  }
+
+  void set_dash(bool dashed) {
+    static constexpr double kDash[] = {7.0, 5.0};
+    cairo_set_dash(cr_, kDash, dashed ? 2 : 0, 0.0);
   }
 
   void points(const Series& s, Color col) {
@@ -229,15 +236,26 @@ class Painter {
       if (s.label.empty()) continue;
       const Color col = s.color.value_or(palette(i));
       cairo_set_source_rgb(cr_, col.r, col.g, col.b);
-      if (s.kind == SeriesKind::points)
-        cairo_arc(cr_, x + 8, y, 4, 0, 2 * 3.14159265358979323846);
-      else
-        cairo_rectangle(cr_, x, y - 5, 16, 10);
-      cairo_fill(cr_);
+      if (s.kind == SeriesKind::dashed_line) {
+        legend_dashes(x, y);
+      } else {
+        if (s.kind == SeriesKind::points)
+          cairo_arc(cr_, x + 8, y, 4, 0, 2 * 3.14159265358979323846);
+        else
+          cairo_rectangle(cr_, x, y - 5, 16, 10);
+        cairo_fill(cr_);
+      }
       cairo_set_source_rgb(cr_, 0.1, 0.1, 0.1);
       text(s.label, x + 22, y, 12, 0.0, 0.5);
       y += 18;
     }
+  }
+
+  /// A dashed line's legend sample: two dashes the height of the other samples' boxes.
+  void legend_dashes(double x, double y) {
+    cairo_rectangle(cr_, x, y - 5, 7, 10);
+    cairo_rectangle(cr_, x + 10, y - 5, 6, 10);
+    cairo_fill(cr_);
   }
 
   cairo_t* cr_;

@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "pdm/common/error.h"
+#include "pdm/common/text.h"
 #include "testing.h"
 
 namespace pdm::navigation {
@@ -36,6 +38,37 @@ TEST(Crowd, RobotTakesTheComplementOfWhatItPerceives) {
       EXPECT_LT(run.robots[0].gap_estimated, 1e-9);
     }
   }
+}
+
+// Before its first estimate a robot has no estimated target: the samples say so (NaN) and the
+// CSV leaves the cell empty, instead of showing the true target as if it had been estimated.
+TEST(Crowd, NoEstimatedTargetBeforeTheFirstEstimate) {
+  CrowdSettings s;
+  s.seeds = 1;
+  const auto summary = run_crowd(demo("robot_crossing"), s, constant(0.3));
+  const auto& samples = summary.runs_detail.front().samples;
+  std::size_t before = 0, after = 0;
+  for (const auto& c : samples) {
+    EXPECT_TRUE(std::isfinite(c.d_des_true)) << c.time_s;
+    if (c.time_s < s.update_every_s - 1e-9) {
+      EXPECT_TRUE(std::isnan(c.d_des_estimated)) << c.time_s;
+      ++before;
+    } else {
+      EXPECT_NEAR(c.d_des_estimated, 0.7, 1e-12) << c.time_s;
+      ++after;
+    }
+  }
+  EXPECT_GT(before, 0u);
+  EXPECT_GT(after, 0u);
+  std::istringstream csv(crowd_complementarity_csv(summary));
+  std::string header, first_row;
+  std::getline(csv, header);
+  std::getline(csv, first_row);
+  EXPECT_EQ(header, "seed,time_s,robot,d_robot,d_des_estimated,d_des_true,d_robot_perceived");
+  const auto cells = pdm::split(first_row, ',');
+  ASSERT_EQ(cells.size(), 7u) << first_row;
+  EXPECT_EQ(cells[4], "") << first_row;
+  EXPECT_NE(cells[5], "") << first_row;
 }
 
 TEST(Crowd, DominantRobotIsFasterThanSubmissiveOne) {

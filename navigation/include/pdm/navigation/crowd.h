@@ -100,7 +100,7 @@ struct ComplementaritySample {
   double time_s = 0.0;
   int robot = 0;                   ///< index among the run's robots
   double d_robot = 0.0;            ///< the robot's dominance at time_s
-  double d_des_estimated = 0.0;    ///< target it tracks, from estimates (true before an update)
+  double d_des_estimated = 0.0;    ///< target it tracks, from estimates (NaN before an update)
   double d_des_true = 0.0;         ///< target from the pedestrians' true dominance
   double d_robot_perceived = 0.0;  ///< the estimator's view of the robot (NaN before an update)
 };

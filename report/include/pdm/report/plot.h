@@ -14,7 +14,8 @@ struct Color {
   double r = 0, g = 0, b = 0;  ///< 0..1
 };
 
-enum class SeriesKind { points, line, bars };
+/// How a series is drawn; a dashed line lets a line it covers show through.
+enum class SeriesKind { points, line, dashed_line, bars };
 
 struct Series {
   std::string label;  ///< legend text (empty: not in the legend)
