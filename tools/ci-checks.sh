@@ -2,11 +2,11 @@
 # The checks CI runs after tools/test.sh (the release build with PDM_WERROR=ON and every test):
 #   1. format     tools/check-format.sh (clang-format 14 against .clang-format)
 #   2. tidy       tools/clang-tidy.sh over the sources changed since $PDM_TIDY_BASE (default: the
-#                 commit in tools/clang-tidy.clean, where `tools/clang-tidy.sh --all` last found
-#                 the whole tree clean; the whole tree takes ~9 min on 2 cores, too long for
-#                 every CI run). PDM_TIDY_BASE=all checks all; so does a base not in the history.
-#   3. fuzz       preset fuzz (clang-14), every target for $PDM_FUZZ_SECONDS s (default 30) over
-#                 its seed corpus (tools/fuzz.sh)
+#                 commit in tools/clang-tidy.clean, where the whole tree was last found clean;
+#                 the whole tree takes ~9 min on 2 cores, too long for every CI run).
+#                 PDM_TIDY_BASE=all checks all; so does a base not in the history.
+#   3. fuzz       preset fuzz (clang-14), every target over its seed corpus (tools/fuzz.sh):
+#                 $PDM_FUZZ_RUNS inputs each when set (CI), else $PDM_FUZZ_SECONDS s (default 30)
 #   4. sanitize   preset debug (ASan + UBSan): the fast test binaries ($PDM_SANITIZER_TESTS),
 #                 their tests labelled unit (slow binaries carry the label slow instead),
 #                 less those matching $PDM_SANITIZER_EXCLUDE (many-seed statistical tests that

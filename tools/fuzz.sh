@@ -10,6 +10,10 @@ cd "$(dirname "$0")/.."
 
 # Every fuzz target, by corpus name; the executable is build/fuzz/fuzz/<name>_fuzz.
 targets=(scenario identify_import study_import model_file study_server tracker_observe)
+# With PDM_FUZZ_RUNS, a target whose inputs are slow runs that many divided by its entry here:
+# tracker_observe runs the whole estimator on every input (about 70 inputs/s under the fuzz
+# instrumentation, against 2,500 to 20,000 for the parsers), so it gets a quarter of the runs.
+declare -A runs_divisor=([tracker_observe]=4)
 
 seconds=60
 selected=()
@@ -40,8 +44,9 @@ for name in "${targets[@]}"; do
   # the run is the same on every machine (what CI runs); otherwise $seconds of fuzzing.
   if [ -n "${PDM_FUZZ_RUNS:-}" ]; then
     rm -rf "$work" && mkdir -p "$work" && cp "$seeds"/* "$work/"
-    budget=(-runs="$PDM_FUZZ_RUNS")
-    echo "== fuzz $name: $PDM_FUZZ_RUNS runs over $(ls "$work" | wc -l) inputs"
+    runs=$(( PDM_FUZZ_RUNS / ${runs_divisor[$name]:-1} ))
+    budget=(-runs="$runs")
+    echo "== fuzz $name: $runs runs over $(ls "$work" | wc -l) inputs"
   else
     budget=(-max_total_time="$seconds")
     echo "== fuzz $name: ${seconds} s over $(ls "$work" | wc -l) inputs"
@@ -60,5 +65,5 @@ if [ ${#failed[@]} -gt 0 ]; then
   exit 1
 fi
 budget_text="${seconds} s"
-[ -n "${PDM_FUZZ_RUNS:-}" ] && budget_text="$PDM_FUZZ_RUNS runs"
+[ -n "${PDM_FUZZ_RUNS:-}" ] && budget_text="$PDM_FUZZ_RUNS runs (tracker_observe a quarter)"
 echo "fuzz.sh: ${#targets[@]} targets, $budget_text each, no crashes"
