@@ -91,8 +91,8 @@ DominanceEstimator prior_estimator(const regression::Model& model) {
   double sum = 0;
   MotionParameters p{};
   for (std::size_t point = 0; point < kCount; ++point) {
-    std::size_t digits =
-        point;  // its index along each parameter: base-kPoints digits, last fastest
+    // Its index along each parameter: the base-kPoints digits of `point`, the last fastest.
+    std::size_t digits = point;
     for (std::size_t k = p.size(); k-- > 0; digits /= kPoints)
       p[k] = prior.min[k] + (prior.max[k] - prior.min[k]) *
                                 (static_cast<double>(digits % kPoints) + 0.5) / kPoints;

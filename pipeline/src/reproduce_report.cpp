@@ -434,10 +434,9 @@ void add_navigation_charts(Document& doc, const Json& summary) {
         {"navigation_" + name,
          "Complementarity over time in the first seeded run of " + name +
              ": the robot's dominance under the PDM (blue) and the desired complementary "
-             "dominance d_des from the estimated (orange, dashed, from the first estimate on) and "
-             "the "
-             "true (green) pedestrian dominance. Horizontal axis: simulated time, s; vertical: "
-             "dominance 0..1.",
+             "dominance d_des from the estimated (orange, dashed, from the first estimate on) "
+             "and the true (green) pedestrian dominance. Horizontal axis: simulated time, s; "
+             "vertical: dominance 0..1.",
          c});
   }
 }

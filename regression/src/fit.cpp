@@ -173,16 +173,8 @@ void validate_data(const Dataset& data, FitForm form) {
   }
 }
 
-double quantile_sorted(const std::vector<double>& sorted, double q) {
-  // Linear interpolation between order statistics (type 7).
-  const double h = (static_cast<double>(sorted.size()) - 1.0) * q;
-  const auto lo = static_cast<size_t>(std::floor(h));
-  const size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
-}
-
 BootstrapResult summarise(BootstrapMethod method, const std::vector<std::string>& keys,
-                          std::vector<std::vector<double>> draws, int requested,
+                          const std::vector<std::vector<double>>& draws, int requested,
                           double confidence) {
   BootstrapResult r;
   r.method = method;
@@ -191,13 +183,12 @@ BootstrapResult summarise(BootstrapMethod method, const std::vector<std::string>
   r.keys = keys;
   if (r.used < 2) throw RuntimeError("bootstrap: fewer than 2 replicates could be fitted");
   const double alpha = 1.0 - confidence;
-  for (auto& column : draws) {
+  for (const auto& column : draws) {
     const auto [mean, variance] = mean_and_variance(column);
-    std::sort(column.begin(), column.end());
     r.mean.push_back(mean);
     r.sd.push_back(std::sqrt(variance));
-    r.ci_low.push_back(quantile_sorted(column, alpha / 2.0));
-    r.ci_high.push_back(quantile_sorted(column, 1.0 - alpha / 2.0));
+    r.ci_low.push_back(quantile(column, alpha / 2.0));
+    r.ci_high.push_back(quantile(column, 1.0 - alpha / 2.0));
   }
   return r;
 }
@@ -326,8 +317,8 @@ BootstrapResult bootstrap_videos(const Dataset& data, const FitOptions& options,
     }
     append_replicate(xb, yb, lambda, draws);
   }
-  return summarise(BootstrapMethod::videos, coefficient_keys(options.form), std::move(draws),
-                   boot.replicates, boot.confidence);
+  return summarise(BootstrapMethod::videos, coefficient_keys(options.form), draws, boot.replicates,
+                   boot.confidence);
 }
 
 BootstrapResult bootstrap_raters(const Dataset& data, std::span<const Rating> ratings,
@@ -384,8 +375,8 @@ BootstrapResult bootstrap_raters(const Dataset& data, std::span<const Rating> ra
     }
     append_replicate(xb, yb, lambda, draws);
   }
-  return summarise(BootstrapMethod::raters, coefficient_keys(options.form), std::move(draws),
-                   boot.replicates, boot.confidence);
+  return summarise(BootstrapMethod::raters, coefficient_keys(options.form), draws, boot.replicates,
+                   boot.confidence);
 }
 
 std::vector<ScenarioFit> fit_per_scenario(const Dataset& data, const FitOptions& options) {

@@ -30,21 +30,6 @@ bool complete(const RatingRecord& r) {
   return std::all_of(r.values.begin(), r.values.end(), [](const auto& v) { return v.has_value(); });
 }
 
-double mean_of(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v)
-    s += x;
-  return s / static_cast<double>(v.size());
-}
-
-double sample_variance(const std::vector<double>& v) {
-  const double m = mean_of(v);
-  double s = 0;
-  for (double x : v)
-    s += (x - m) * (x - m);
-  return s / static_cast<double>(v.size() - 1);
-}
-
 Reliability reliability_of(
     std::string scope, const std::vector<const VideoLabel*>& videos,
     const std::map<std::string, std::vector<const RatingRecord*>>& by_video) {
@@ -75,10 +60,10 @@ Reliability reliability_of(
   r.ratings = static_cast<int>(totals.size());
   r.raters = static_cast<int>(raters.size());
   if (totals.size() >= 2) {
-    const double total_var = sample_variance(totals);
+    const double total_var = mean_and_variance(totals).variance;
     double item_var = 0;
     for (const auto& it : items)
-      item_var += sample_variance(it);
+      item_var += mean_and_variance(it).variance;
     if (total_var > 0) r.cronbach_alpha = 4.0 / 3.0 * (1.0 - item_var / total_var);
   }
   const double a = static_cast<double>(groups.size());
@@ -93,7 +78,7 @@ Reliability reliability_of(
     grand /= n;
     double ssb = 0, ssw = 0;
     for (const auto& g : groups) {
-      const double m = mean_of(g);
+      const double m = mean_and_variance(g).mean;
       ssb += static_cast<double>(g.size()) * (m - grand) * (m - grand);
       for (double x : g)
         ssw += (x - m) * (x - m);
@@ -156,7 +141,7 @@ Labels compute_labels(std::span<const VideoInfo> videos, std::span<const RatingR
     if (per_rater.size() >= 2) {
       const double n = static_cast<double>(per_rater.size());
       const double half =
-          student_t_quantile(0.975, n - 1.0) * std::sqrt(sample_variance(per_rater) / n);
+          student_t_quantile(0.975, n - 1.0) * std::sqrt(mean_and_variance(per_rater).variance / n);
       label.ci_low = label.d - half;
       label.ci_high = label.d + half;
     }
